@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(horizon-capture VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HORIZON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(HORIZON_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Dependencies)
+include(Warnings)
+
+set(HORIZON_VERSION "${PROJECT_VERSION}")
+
+# Dependency directions (DESIGN.md): pipeline and config depend on no other part;
+# drivers on config only; daemon and tools on everything below them.
+add_subdirectory(common)
+add_subdirectory(config)
+add_subdirectory(pipeline)
+add_subdirectory(drivers)
+add_subdirectory(daemon)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

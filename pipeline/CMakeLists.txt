@@ -1,0 +1,9 @@
+# horizon_pipeline: pure image processing on OpenCV and the standard library,
+# plus nlohmann-json and libcrypto (sha256) in its io (formats) module.
+# It knows nothing of hardware or the daemon.
+file(GLOB_RECURSE HORIZON_PIPELINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(horizon_pipeline ${HORIZON_PIPELINE_SOURCES})
+target_include_directories(horizon_pipeline PUBLIC include)
+target_link_libraries(horizon_pipeline
+  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json
+  PRIVATE OpenSSL::Crypto Threads::Threads horizon_warnings)

@@ -1,0 +1,39 @@
+include(GoogleTest)
+
+# One test executable per part: every *.cpp in tests/<dir>/ goes into it.
+function(horizon_test_suite name dir)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
+                                        horizon_warnings)
+  target_compile_definitions(${name} PRIVATE
+    HORIZON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HORIZON_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600)
+endfunction()
+
+horizon_test_suite(horizon_common_tests common horizon_common)
+horizon_test_suite(horizon_config_tests config horizon_config)
+horizon_test_suite(horizon_pipeline_tests pipeline horizon_pipeline)
+if(TARGET horizon_sim)
+  horizon_test_suite(horizon_sim_tests sim horizon_sim)
+endif()
+horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
+
+# Whole-tree checks and command-line tests, run as scripts.
+add_test(NAME dependencies_match_find_calls
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_dependencies.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME include_rules
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_include_rules.sh ${PROJECT_SOURCE_DIR})
+file(GLOB HORIZON_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${HORIZON_CLI_TESTS})
+  get_filename_component(test_name ${script} NAME_WE)
+  add_test(NAME cli_${test_name}
+           COMMAND bash ${script} $<TARGET_FILE:horizon> ${PROJECT_SOURCE_DIR})
+endforeach()
+
+add_subdirectory(bench)

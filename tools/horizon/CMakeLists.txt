@@ -1,0 +1,6 @@
+# `horizon`, the command-line tool. Each subcommand lives in its own file.
+file(GLOB HORIZON_CLI_SOURCES CONFIGURE_DEPENDS *.cpp)
+add_executable(horizon ${HORIZON_CLI_SOURCES})
+target_link_libraries(horizon PRIVATE
+  horizon_common horizon_config horizon_pipeline horizon_drivers CLI11::CLI11 horizon_warnings)
+install(TARGETS horizon RUNTIME DESTINATION bin)

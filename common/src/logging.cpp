@@ -33,7 +33,8 @@ spdlog::level::level_enum level_or_throw(std::string_view name) {
 
 std::optional<int> parse_log_level(std::string_view name) {
   for (const auto& [text, level] : kLevels) {
-    if (text == name) return static_cast<int>(level);
+    if (text == name)
+      return static_cast<int>(level);
   }
   return std::nullopt;
 }
@@ -46,6 +47,8 @@ void setup_logging(const std::string& program, std::string_view level) {
   spdlog::set_default_logger(std::move(logger));
 }
 
-void set_log_level(std::string_view level) { spdlog::set_level(level_or_throw(level)); }
+void set_log_level(std::string_view level) {
+  spdlog::set_level(level_or_throw(level));
+}
 
 }  // namespace horizon

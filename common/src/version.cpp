@@ -2,6 +2,8 @@
 
 namespace horizon {
 
-std::string_view version() { return HORIZON_VERSION; }
+std::string_view version() {
+  return HORIZON_VERSION;
+}
 
 }  // namespace horizon

@@ -7,8 +7,8 @@ namespace horizon::config {
 namespace {
 
 std::string describe(const std::string& source, const std::vector<ConfigIssue>& issues) {
-  std::string text = source + ": " + std::to_string(issues.size()) +
-                     (issues.size() == 1 ? " error" : " errors");
+  std::string text =
+      source + ": " + std::to_string(issues.size()) + (issues.size() == 1 ? " error" : " errors");
   for (const auto& issue : issues) {
     text += "\n  " + (issue.path.empty() ? std::string("(top level)") : issue.path) + ": " +
             issue.message;
@@ -25,7 +25,8 @@ ConfigError::ConfigError(std::string source, std::vector<ConfigIssue> issues)
 
 const Lamp& RigConfig::lamp(const std::string& lamp_name) const {
   for (const auto& candidate : lamps) {
-    if (candidate.name == lamp_name) return candidate;
+    if (candidate.name == lamp_name)
+      return candidate;
   }
   throw std::out_of_range("no lamp named '" + lamp_name + "' in rig config");
 }

@@ -6,6 +6,6 @@ if(HORIZON_SIM_SOURCES)
   add_library(horizon_sim ${HORIZON_SIM_SOURCES})
   target_include_directories(horizon_sim PUBLIC include)
   target_link_libraries(horizon_sim
-    PUBLIC opencv_core opencv_imgproc nlohmann_json::nlohmann_json
+    PUBLIC horizon_driver_api opencv_core opencv_imgproc nlohmann_json::nlohmann_json
     PRIVATE Threads::Threads horizon_warnings)
 endif()

@@ -1,19 +1,17 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
 
 namespace horizon::cli {
 
 // Exit statuses shared by every subcommand.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;     // the work failed (bad session, capture fault, ...)
-inline constexpr int kExitBadConfig = 2;   // the rig config or the command line is invalid
+inline constexpr int kExitFailure = 1;    // the work failed (bad session, capture fault, ...)
+inline constexpr int kExitBadConfig = 2;  // the rig config or the command line is invalid
 
 // Each subcommand registers itself on the app and sets `run` to its action
 // when it is selected; main() calls it after parsing.
 using Action = std::function<int()>;
-
 
 }  // namespace horizon::cli

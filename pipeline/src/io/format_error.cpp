@@ -8,7 +8,8 @@ namespace {
 std::string describe(const std::vector<FormatProblem>& problems) {
   std::string text;
   for (const auto& problem : problems) {
-    if (!text.empty()) text += "\n";
+    if (!text.empty())
+      text += "\n";
     text += problem.file + ": " + problem.message;
   }
   return text;

@@ -17,9 +17,9 @@ namespace horizon::config {
 inline constexpr std::array<const char*, 8> kLampNames{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
 
 struct Lamp {
-  std::string name;                  // one of kLampNames
-  std::array<double, 3> position_mm; // world frame (DESIGN.md), z > 0
-  int relay_channel = 0;             // 0-based channel of the relay bank
+  std::string name;                   // one of kLampNames
+  std::array<double, 3> position_mm;  // world frame (DESIGN.md), z > 0
+  int relay_channel = 0;              // 0-based channel of the relay bank
 };
 
 // ---- relays -------------------------------------------------------------
@@ -30,9 +30,9 @@ struct SimRelays {
 };
 
 struct GpioRelays {
-  std::string chip;                 // path (/dev/gpiochip0), name (gpiochip0) or label
-  std::vector<unsigned> lines;      // line offset per relay channel
-  std::vector<bool> active_low;     // per line; the JSON may give one bool for all
+  std::string chip;              // path (/dev/gpiochip0), name (gpiochip0) or label
+  std::vector<unsigned> lines;   // line offset per relay channel
+  std::vector<bool> active_low;  // per line; the JSON may give one bool for all
 };
 
 struct UsbHidRelays {
@@ -63,9 +63,9 @@ struct SimCamera {
   int bit_depth = 12;               // 8, 10, 12 or 16
   NoiseLevel noise = NoiseLevel::Realistic;
   std::uint64_t seed = 1;
-  double lamp_imbalance = 0.1;      // relative spread of lamp intensities
-  double stray_light = 0.02;        // ambient fraction of a lamp's irradiance
-  double latency_ms = 30.0;         // time from trigger to frame
+  double lamp_imbalance = 0.1;  // relative spread of lamp intensities
+  double stray_light = 0.02;    // ambient fraction of a lamp's irradiance
+  double latency_ms = 30.0;     // time from trigger to frame
 };
 
 struct V4l2Camera {

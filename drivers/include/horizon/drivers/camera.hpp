@@ -2,23 +2,22 @@
 
 #include <chrono>
 #include <cstdint>
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 namespace horizon::drivers {
 
 struct CameraSettings {
   double exposure_us = 20000.0;
   double gain = 1.0;
-  int width = 0;   // 0: the backend's default
+  int width = 0;  // 0: the backend's default
   int height = 0;
 };
 
 struct FrameMetadata {
   std::chrono::steady_clock::time_point timestamp;  // start of exposure where known
-  double exposure_us = 0.0;  // exposure actually applied
-  double gain = 1.0;         // gain actually applied
+  double exposure_us = 0.0;                         // exposure actually applied
+  double gain = 1.0;                                // gain actually applied
   int saturated_pixels = 0;
   std::uint64_t sequence = 0;
 };

@@ -4,19 +4,18 @@
 // what `horizon process SESSION --out DIR` writes.
 
 #include <filesystem>
-#include <string>
-#include <vector>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 namespace horizon::pipeline {
 
 inline constexpr const char* kMapsFormat = "horizon-maps/1";
 
 struct HorizonMap {
-  std::string name;    // N, NE, ... NW
-  double azimuth_deg;  // compass bearing
+  std::string name;       // N, NE, ... NW
+  double azimuth_deg;     // compass bearing
   cv::Mat elevation_deg;  // CV_32FC1, 0..90
 };
 
@@ -29,7 +28,7 @@ struct Maps {
   cv::Mat albedo;                      // CV_32FC1, 1.0 = white reference
   double albedo_scale = 2.0;           // stored value/65535 * scale = albedo
   std::string session_id;
-  std::string session_sha256;          // of session.json
+  std::string session_sha256;  // of session.json
   std::string pipeline_version;
   nlohmann::json pipeline_parameters = nlohmann::json::object();
   nlohmann::json extra = nlohmann::json::object();  // unknown keys, kept on rewrite

@@ -6,12 +6,11 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
 
 namespace horizon::pipeline {
 
@@ -56,8 +55,8 @@ struct ImageRef {
 struct SessionManifest {
   std::string format = kSessionFormat;
   std::string id;
-  std::string created;            // ISO 8601 UTC
-  std::string state = "complete"; // capturing | interrupted | complete | failed
+  std::string created;             // ISO 8601 UTC
+  std::string state = "complete";  // capturing | interrupted | complete | failed
   std::vector<SessionLamp> lamps;
   SessionCamera camera;
   SessionGeometry geometry;

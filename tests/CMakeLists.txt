@@ -21,6 +21,8 @@ horizon_test_suite(horizon_config_tests config horizon_config)
 horizon_test_suite(horizon_pipeline_tests pipeline horizon_pipeline)
 if(TARGET horizon_sim)
   horizon_test_suite(horizon_sim_tests sim horizon_sim)
+  # The checkerboard test runs OpenCV's detector; the height-image test writes a PNG.
+  target_link_libraries(horizon_sim_tests PRIVATE opencv_calib3d opencv_imgcodecs)
 endif()
 horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 

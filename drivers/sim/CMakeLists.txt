@@ -7,5 +7,5 @@ if(HORIZON_SIM_SOURCES)
   target_include_directories(horizon_sim PUBLIC include)
   target_link_libraries(horizon_sim
     PUBLIC horizon_driver_api opencv_core opencv_imgproc nlohmann_json::nlohmann_json
-    PRIVATE Threads::Threads horizon_warnings)
+    PRIVATE opencv_imgcodecs Threads::Threads horizon_warnings)
 endif()

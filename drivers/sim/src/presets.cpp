@@ -1,0 +1,119 @@
+// The preset scenes, all in one place. Sizes are physical (mm) and chosen to fit
+// the default camera's view (600 mm up, 40 degrees: about 437 x 328 mm).
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "horizon/sim/scene.hpp"
+
+namespace horizon::sim {
+
+namespace {
+
+const cv::Size2d kPresetExtent{360.0, 260.0};
+
+cv::Rect2d centred(cv::Size2d size) {
+  return {-0.5 * size.width, -0.5 * size.height, size.width, size.height};
+}
+
+// A closed, slightly irregular loop like a piece of string dropped on the table.
+std::vector<cv::Point2d> string_loop(cv::Point2d center, double radius) {
+  std::vector<cv::Point2d> path;
+  for (int i = 0; i < 72; ++i) {
+    const double t = 2.0 * std::numbers::pi * i / 72.0;
+    const double r = radius + 0.18 * radius * std::sin(3.0 * t) + 0.08 * radius * std::cos(5.0 * t);
+    path.emplace_back(center.x + r * std::cos(t), center.y + 0.8 * r * std::sin(t));
+  }
+  return path;
+}
+
+Scene small_objects() {
+  Scene scene{"small-objects", kPresetExtent, 0.8, {}, {}, {}};
+  scene.solids.push_back({Ring{{{-80.0, 50.0}, 0.0}, 14.0, 6.0, 2.0}, Combine::Max, 0.55});
+  scene.solids.push_back({Tube{string_loop({60.0, 45.0}, 36.0), true, 1.5}, Combine::Max, 0.7});
+  scene.solids.push_back(
+      {Layers{{{-70.0, -50.0}, 10.0}, {60.0, 45.0}, 4, 0.5, {3.0, -2.5}, 5.0}, Combine::Max, 0.92});
+  const double cube = 7.5;
+  scene.solids.push_back({Box{{{30.0, -45.0}, 0.0}, {cube, cube}, cube}, Combine::Max, 0.75});
+  scene.solids.push_back({Box{{{75.0, -65.0}, 30.0}, {cube, cube}, cube}, Combine::Max, 0.75});
+  scene.solids.push_back({Box{{{10.0, -90.0}, 60.0}, {cube, cube}, cube}, Combine::Max, 0.75});
+  scene.solids.push_back({Box{{{-5.0, 20.0}, 15.0}, {cube, cube}, cube}, Combine::Max, 0.75});
+  return scene;
+}
+
+Scene plaster() {
+  Scene scene{"plaster", kPresetExtent, 0.85, {}, {}, {}};
+  const cv::Rect2d area = centred(kPresetExtent);
+  scene.solids.push_back({Noise{area, 0.8, 14.0, 11}, Combine::Add, {}});
+  scene.solids.push_back({Noise{area, 0.25, 5.0, 12}, Combine::Add, {}});
+  scene.solids.push_back({Bump{{{-60.0, 40.0}, 0.0}, 3.0, 7.0}, Combine::Add, {}});
+  scene.solids.push_back({Bump{{{70.0, -30.0}, 0.0}, 2.5, 5.0}, Combine::Add, {}});
+  scene.solids.push_back({Bump{{{10.0, -70.0}, 0.0}, -2.0, 6.0}, Combine::Add, {}});
+  return scene;
+}
+
+Scene tall_boxes() {
+  Scene scene{"tall-boxes", kPresetExtent, 0.8, {}, {}, {}};
+  scene.prints.push_back(Checker{centred(kPresetExtent), 20.0, 0.15, 0.8});
+  const double tall = 25.0;
+  scene.solids.push_back({Box{{{-90.0, 45.0}, 0.0}, {40.0, 30.0}, tall}, Combine::Max, 0.7});
+  scene.solids.push_back({Box{{{60.0, 60.0}, 20.0}, {30.0, 30.0}, tall}, Combine::Max, 0.7});
+  scene.solids.push_back({Box{{{-30.0, -60.0}, -10.0}, {50.0, 25.0}, tall}, Combine::Max, 0.7});
+  scene.solids.push_back({Box{{{100.0, -50.0}, 0.0}, {25.0, 25.0}, tall}, Combine::Max, 0.7});
+  return scene;
+}
+
+// The paper's Fig. 6 and 16: an indentation between two raised areas of
+// different heights, whose upper area's shadow must not run over the lower one.
+Scene grooves() {
+  Scene scene{"grooves", kPresetExtent, 0.8, {}, {}, {}};
+  scene.solids.push_back({Box{{{-80.0, 0.0}, 0.0}, {124.0, 200.0}, 12.0}, Combine::Max, 0.8});
+  scene.solids.push_back({Box{{{59.0, 0.0}, 0.0}, {122.0, 200.0}, 6.0}, Combine::Max, 0.8});
+  scene.solids.push_back({Groove{{{-80.0, 40.0}, 0.0}, 90.0, 6.0, 3.0}, Combine::Add, {}});
+  scene.solids.push_back({Groove{{{60.0, 0.0}, 90.0}, 150.0, 5.0, 2.5}, Combine::Add, {}});
+  scene.solids.push_back({Pit{{{-80.0, -50.0}, 0.0}, 6.0, 3.0}, Combine::Add, {}});
+  return scene;
+}
+
+}  // namespace
+
+Scene white_reference_scene(double albedo) {
+  return Scene{"white-reference", {100.0, 100.0}, albedo, {}, {}, {}};
+}
+
+Scene checkerboard_scene(const CheckerboardTarget& board) {
+  const double s = board.square_mm;
+  const cv::Size2d squares((board.inner_cols + 1) * s, (board.inner_rows + 1) * s);
+  Scene scene{
+      "checkerboard", {squares.width + 2 * s, squares.height + 2 * s}, board.paper, {}, {}, {}};
+  // Centred squares put the origin at the centre of the inner-corner grid (DESIGN.md).
+  scene.prints.push_back(Checker{centred(squares), s, board.dark, board.light});
+  return scene;
+}
+
+std::vector<std::string> preset_names() {
+  return {"small-objects", "plaster", "tall-boxes", "grooves", "white-reference", "checkerboard"};
+}
+
+Scene preset_scene(const std::string& name) {
+  if (name == "small-objects")
+    return small_objects();
+  if (name == "plaster")
+    return plaster();
+  if (name == "tall-boxes")
+    return tall_boxes();
+  if (name == "grooves")
+    return grooves();
+  if (name == "white-reference")
+    return white_reference_scene();
+  if (name == "checkerboard")
+    return checkerboard_scene(CheckerboardTarget{});
+  std::string known;
+  for (const std::string& preset : preset_names()) {
+    known += (known.empty() ? "" : ", ") + preset;
+  }
+  throw std::invalid_argument("unknown scene preset '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace horizon::sim

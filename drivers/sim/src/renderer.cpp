@@ -1,0 +1,113 @@
+#include "horizon/sim/renderer.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "surface.hpp"
+
+namespace horizon::sim {
+
+namespace {
+
+// The lens's fall-off toward the corners (cos^4 of the angle off the axis).
+cv::Mat vignetting_of(const PinholeCamera& camera, double strength) {
+  cv::Mat factor(camera.height, camera.width, CV_32FC1, cv::Scalar(1.0));
+  if (strength <= 0.0) {
+    return factor;
+  }
+  for (int row = 0; row < camera.height; ++row) {
+    for (int col = 0; col < camera.width; ++col) {
+      const cv::Vec3d ray = camera.ray(col, row);
+      const double cos2 = 1.0 / ray.dot(ray);
+      factor.at<float>(row, col) = static_cast<float>(1.0 - strength * (1.0 - cos2 * cos2));
+    }
+  }
+  return factor;
+}
+
+// The lamp's irradiance on the plane at the origin: the scale of the room's stray light.
+double irradiance_at_origin(const SimLamp& lamp) {
+  const double distance2 = lamp.position_mm.dot(lamp.position_mm);
+  const double cosine = lamp.position_mm[2] / std::sqrt(distance2);
+  return lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm * cosine / distance2;
+}
+
+}  // namespace
+
+GridSpec grid_for(const Scene& scene, const PinholeCamera& camera, double cells_per_pixel) {
+  // Seen a little below the plane (pits), with room for the normals' differences.
+  cv::Rect2d area = camera.footprint_mm(-10.0);
+  const double margin = 4.0;
+  area = cv::Rect2d(area.x - margin, area.y - margin, area.width + 2 * margin,
+                    area.height + 2 * margin);
+  const cv::Rect2d extent(-0.5 * scene.extent_mm.width, -0.5 * scene.extent_mm.height,
+                          scene.extent_mm.width, scene.extent_mm.height);
+  return {area | extent, camera.pixel_mm(0.0) / cells_per_pixel};
+}
+
+bool scene_fits_view(const Scene& scene, const PinholeCamera& camera) {
+  const cv::Rect2d view = camera.footprint_mm(0.0);
+  return scene.extent_mm.width <= view.width && scene.extent_mm.height <= view.height;
+}
+
+Renderer::Renderer(const Scene& scene, RenderSetup setup)
+    : setup_(std::move(setup)),
+      field_(rasterize(scene, grid_for(scene, setup_.camera, setup_.optics.cells_per_pixel))),
+      surface_(detail::view_surface(field_, setup_.camera)),
+      shading_(setup_.lamps.size()),
+      radiance_(setup_.lamps.size()) {}
+
+const LampShading& Renderer::shading(int lamp) const {
+  if (lamp < 0 || lamp >= lamp_count()) {
+    throw std::out_of_range("lamp index " + std::to_string(lamp) + " out of range");
+  }
+  const std::lock_guard lock(cache_mutex_);
+  auto& cached = shading_[static_cast<std::size_t>(lamp)];
+  if (!cached) {
+    cached = std::make_unique<LampShading>(
+        detail::shade(field_, surface_, setup_.lamps[static_cast<std::size_t>(lamp)]));
+  }
+  return *cached;
+}
+
+const cv::Mat& Renderer::radiance(int lamp) const {
+  const LampShading& lit = shading(lamp);
+  const std::lock_guard lock(cache_mutex_);
+  auto& cached = radiance_[static_cast<std::size_t>(lamp)];
+  if (!cached) {
+    cached = std::make_unique<cv::Mat>(render_lamp(lamp, lit));
+  }
+  return *cached;
+}
+
+// Direct light, stray light seen through the sky view, and one bounce: the part
+// of the hemisphere hidden by the horizon radiates like the neighbourhood's mean
+// radiosity (docs/sim.md, "Interreflection").
+cv::Mat Renderer::render_lamp(int lamp, const LampShading& lit) const {
+  const OpticsParams& optics = setup_.optics;
+  const double stray =
+      optics.stray_light * irradiance_at_origin(setup_.lamps[static_cast<std::size_t>(lamp)]);
+  const cv::Mat& albedo = surface_.albedo;
+  cv::Mat incident = lit.irradiance + stray * surface_.sky_view;
+  if (optics.interreflection > 0.0) {
+    cv::Mat neighbourhood = albedo.mul(incident);
+    const double sigma_px = optics.interreflection_radius_mm / setup_.camera.pixel_mm(0.0);
+    cv::GaussianBlur(neighbourhood, neighbourhood, cv::Size(0, 0), sigma_px, sigma_px,
+                     cv::BORDER_REPLICATE);
+    cv::Mat hidden = 1.0 - surface_.sky_view;
+    incident += optics.interreflection * hidden.mul(neighbourhood);
+  }
+  return albedo.mul(incident).mul(vignetting_of(setup_.camera, optics.vignetting));
+}
+
+cv::Mat Renderer::radiance(const std::vector<bool>& lamps_on) const {
+  cv::Mat sum = cv::Mat::zeros(setup_.camera.height, setup_.camera.width, CV_32FC1);
+  for (int i = 0; i < lamp_count() && i < static_cast<int>(lamps_on.size()); ++i) {
+    if (lamps_on[static_cast<std::size_t>(i)]) {
+      sum += radiance(i);
+    }
+  }
+  return sum;
+}
+
+}  // namespace horizon::sim

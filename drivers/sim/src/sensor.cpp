@@ -1,0 +1,117 @@
+#include "horizon/sim/sensor.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+
+namespace horizon::sim {
+
+namespace {
+
+// The per-pixel model of one frame, with everything that does not vary per pixel.
+struct PixelModel {
+  SensorParams sensor;
+  double signal_per_radiance;  // fraction of full scale per unit radiance
+  double max_code;
+};
+
+// Charge in electrons with shot and read noise, back in fractions of full scale.
+double add_noise(double signal, const SensorParams& sensor, cv::RNG& rng) {
+  const double electrons = signal * sensor.full_well_electrons;
+  double noisy = electrons;
+  if (sensor.shot_noise && electrons > 0.0) {
+    // Gaussian with Poisson variance: counts here are in the hundreds or more.
+    noisy += rng.gaussian(std::sqrt(electrons));
+  }
+  if (sensor.read_noise_electrons > 0.0) {
+    noisy += rng.gaussian(sensor.read_noise_electrons);
+  }
+  return noisy / sensor.full_well_electrons;
+}
+
+void check(const SensorParams& sensor) {
+  const int b = sensor.bit_depth;
+  if (b != 8 && b != 10 && b != 12 && b != 16) {
+    throw std::invalid_argument("sensor bit depth must be 8, 10, 12 or 16, got " +
+                                std::to_string(b));
+  }
+}
+
+}  // namespace
+
+std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t z = a + 0x9e3779b97f4a7c15ULL * (b + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+SensorParams sensor_preset(NoisePreset preset) {
+  SensorParams sensor;
+  if (preset == NoisePreset::Realistic) {
+    sensor.shot_noise = true;
+    sensor.read_noise_electrons = 4.0;
+    sensor.bit_depth = 12;
+  }
+  return sensor;
+}
+
+double encode_response(double linear, const SensorParams& sensor) {
+  linear = std::clamp(linear, 0.0, 1.0);
+  switch (sensor.response) {
+    case ResponseCurve::Linear:
+      return linear;
+    case ResponseCurve::Srgb:
+      return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+    case ResponseCurve::Gamma:
+      return std::pow(linear, 1.0 / sensor.gamma);
+  }
+  return linear;
+}
+
+double decode_response(double encoded, const SensorParams& sensor) {
+  encoded = std::clamp(encoded, 0.0, 1.0);
+  switch (sensor.response) {
+    case ResponseCurve::Linear:
+      return encoded;
+    case ResponseCurve::Srgb:
+      return encoded <= 0.04045 ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4);
+    case ResponseCurve::Gamma:
+      return std::pow(encoded, sensor.gamma);
+  }
+  return encoded;
+}
+
+ExposedFrame expose(const cv::Mat& radiance, const Exposure& exposure, const SensorParams& sensor,
+                    std::uint64_t noise_seed, std::uint64_t noise_stream) {
+  CV_Assert(radiance.type() == CV_32FC1);
+  check(sensor);
+  const PixelModel model{sensor,
+                         sensor.sensitivity * exposure.exposure_us / sensor.reference_exposure_us,
+                         static_cast<double>((1 << sensor.bit_depth) - 1)};
+  ExposedFrame frame{cv::Mat(radiance.size(), CV_16UC1), 0};
+  std::atomic<int> saturated{0};
+  const std::uint64_t stream_seed = mix_seed(noise_seed, noise_stream);
+  cv::parallel_for_(cv::Range(0, radiance.rows), [&](const cv::Range& rows) {
+    int row_saturated = 0;
+    for (int row = rows.start; row < rows.end; ++row) {
+      cv::RNG rng(mix_seed(stream_seed, static_cast<std::uint64_t>(row)));
+      const float* in = radiance.ptr<float>(row);
+      auto* out = frame.image.ptr<std::uint16_t>(row);
+      for (int col = 0; col < radiance.cols; ++col) {
+        const double signal = in[col] * model.signal_per_radiance;
+        const double charge = add_noise(signal, sensor, rng) * exposure.gain;
+        const double linear = charge + sensor.black_level;
+        row_saturated += linear >= 1.0 ? 1 : 0;
+        const double code = std::round(encode_response(linear, sensor) * model.max_code);
+        out[col] = static_cast<std::uint16_t>(std::lround(code / model.max_code * 65535.0));
+      }
+    }
+    saturated += row_saturated;
+  });
+  frame.saturated_pixels = saturated.load();
+  return frame;
+}
+
+}  // namespace horizon::sim

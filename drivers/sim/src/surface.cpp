@@ -1,0 +1,128 @@
+#include "surface.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "horizon_sweep.hpp"
+#include "marching.hpp"
+
+namespace horizon::sim::detail {
+
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+cv::Vec2d compass(double azimuth_deg) {
+  const double a = azimuth_deg / kDegrees;
+  return {std::sin(a), std::cos(a)};
+}
+
+// The print seen by a pixel is averaged over its footprint, as a sensor integrates it.
+float footprint_albedo(const HeightField& field, const cv::Point3d& p, double pixel_mm) {
+  const double q = 0.25 * pixel_mm;
+  return 0.25F * (field.albedo_at(p.x - q, p.y - q) + field.albedo_at(p.x + q, p.y - q) +
+                  field.albedo_at(p.x - q, p.y + q) + field.albedo_at(p.x + q, p.y + q));
+}
+
+void view_pixel(const HeightField& field, const PinholeCamera& camera, int row, int col,
+                SurfaceView& view) {
+  const cv::Point3d p = first_hit(field, camera.center(), camera.ray(col, row));
+  view.point_mm.at<cv::Vec3f>(row, col) = cv::Vec3f(cv::Vec3d(p.x, p.y, p.z));
+  view.normal.at<cv::Vec3f>(row, col) = field.normal_at(p.x, p.y);
+  view.albedo.at<float>(row, col) = footprint_albedo(field, p, camera.pixel_mm(p.z));
+}
+
+// The exact horizon toward one compass direction, swept on the grid and
+// sampled at each pixel's visible point.
+void view_horizon(const HeightField& field, int k, SurfaceView& view) {
+  cv::Mat& out = view.horizon_deg[static_cast<std::size_t>(k)];
+  if (field.max_height() == field.min_height()) {
+    out.setTo(0.0F);  // a flat target hides no sky
+    return;
+  }
+  const cv::Vec2d dir = compass(45.0 * k);
+  const cv::Mat grid =
+      horizon_tan_grid(field.height(), field.cell_mm(), static_cast<int>(std::lround(dir[0])),
+                       -static_cast<int>(std::lround(dir[1])));
+  cv::parallel_for_(cv::Range(0, out.rows), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      for (int col = 0; col < out.cols; ++col) {
+        const cv::Vec3f& p = view.point_mm.at<cv::Vec3f>(row, col);
+        const double tan_h = field.sample(grid, p[0], p[1], 0.0F);
+        out.at<float>(row, col) = static_cast<float>(std::atan(tan_h) * kDegrees);
+      }
+    }
+  });
+}
+
+// Cosine-weighted fraction of the sky above the horizon: cos^2 of the horizon
+// elevation per direction, averaged over the eight directions.
+cv::Mat sky_view_of(const SurfaceView& view) {
+  cv::Mat sky = cv::Mat::zeros(view.albedo.size(), CV_32FC1);
+  for (const cv::Mat& horizon : view.horizon_deg) {
+    for (int row = 0; row < sky.rows; ++row) {
+      const float* h = horizon.ptr<float>(row);
+      float* out = sky.ptr<float>(row);
+      for (int col = 0; col < sky.cols; ++col) {
+        const double c = std::cos(h[col] / kDegrees);
+        out[col] += static_cast<float>(c * c / 8.0);
+      }
+    }
+  }
+  return sky;
+}
+
+}  // namespace
+
+SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera) {
+  const cv::Size size(camera.width, camera.height);
+  SurfaceView view;
+  view.point_mm.create(size, CV_32FC3);
+  view.normal.create(size, CV_32FC3);
+  view.albedo.create(size, CV_32FC1);
+  for (cv::Mat& horizon : view.horizon_deg) {
+    horizon.create(size, CV_32FC1);
+  }
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      for (int col = 0; col < size.width; ++col) {
+        view_pixel(field, camera, row, col, view);
+      }
+    }
+  });
+  for (int k = 0; k < 8; ++k) {
+    view_horizon(field, k, view);
+  }
+  view.sky_view = sky_view_of(view);
+  return view;
+}
+
+LampShading shade(const HeightField& field, const SurfaceView& surface, const SimLamp& lamp) {
+  const cv::Size size = surface.albedo.size();
+  LampShading out{cv::Mat(size, CV_32FC1), cv::Mat::zeros(size, CV_8UC1),
+                  cv::Mat::zeros(size, CV_8UC1)};
+  const double scale = lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm;
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      for (int col = 0; col < size.width; ++col) {
+        const cv::Vec3d p(surface.point_mm.at<cv::Vec3f>(row, col));
+        const cv::Vec3d n(surface.normal.at<cv::Vec3f>(row, col));
+        const cv::Vec3d to_lamp = lamp.position_mm - p;
+        const double distance2 = to_lamp.dot(to_lamp);
+        const double cosine = n.dot(to_lamp) / std::sqrt(distance2);
+        float irradiance = 0.0F;
+        if (cosine <= 0.0) {
+          out.attached.at<std::uint8_t>(row, col) = 255;
+        } else if (blocked(field, {p[0], p[1], p[2]}, lamp.position_mm)) {
+          out.cast.at<std::uint8_t>(row, col) = 255;
+        } else {
+          irradiance = static_cast<float>(scale * cosine / distance2);
+        }
+        out.irradiance.at<float>(row, col) = irradiance;
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace horizon::sim::detail

@@ -103,8 +103,8 @@ ExposedFrame expose(const cv::Mat& radiance, const Exposure& exposure, const Sen
         const double signal = in[col] * model.signal_per_radiance;
         const double charge = add_noise(signal, sensor, rng) * exposure.gain;
         const double linear = charge + sensor.black_level;
-        row_saturated += linear >= 1.0 ? 1 : 0;
         const double code = std::round(encode_response(linear, sensor) * model.max_code);
+        row_saturated += code >= model.max_code ? 1 : 0;
         out[col] = static_cast<std::uint16_t>(std::lround(code / model.max_code * 65535.0));
       }
     }

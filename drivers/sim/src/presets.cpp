@@ -44,7 +44,8 @@ Scene small_objects() {
 
 Scene plaster() {
   Scene scene{"plaster", kPresetExtent, 0.85, {}, {}, {}};
-  const cv::Rect2d area = centred(kPresetExtent);
+  // The plaster runs beyond the view, as a wall does: no edge in sight.
+  const cv::Rect2d area = centred({520.0, 400.0});
   scene.solids.push_back({Noise{area, 0.8, 14.0, 11}, Combine::Add, {}});
   scene.solids.push_back({Noise{area, 0.25, 5.0, 12}, Combine::Add, {}});
   scene.solids.push_back({Bump{{{-60.0, 40.0}, 0.0}, 3.0, 7.0}, Combine::Add, {}});

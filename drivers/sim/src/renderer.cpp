@@ -64,8 +64,7 @@ const LampShading& Renderer::shading(int lamp) const {
   const std::lock_guard lock(cache_mutex_);
   auto& cached = shading_[static_cast<std::size_t>(lamp)];
   if (!cached) {
-    cached = std::make_unique<LampShading>(
-        detail::shade(field_, surface_, setup_.lamps[static_cast<std::size_t>(lamp)]));
+    cached = std::make_unique<LampShading>(shade(setup_.lamps[static_cast<std::size_t>(lamp)]));
   }
   return *cached;
 }
@@ -75,7 +74,7 @@ const cv::Mat& Renderer::radiance(int lamp) const {
   const std::lock_guard lock(cache_mutex_);
   auto& cached = radiance_[static_cast<std::size_t>(lamp)];
   if (!cached) {
-    cached = std::make_unique<cv::Mat>(render_lamp(lamp, lit));
+    cached = std::make_unique<cv::Mat>(render_lit(setup_.lamps[static_cast<std::size_t>(lamp)], lit));
   }
   return *cached;
 }
@@ -83,10 +82,9 @@ const cv::Mat& Renderer::radiance(int lamp) const {
 // Direct light, stray light seen through the sky view, and one bounce: the part
 // of the hemisphere hidden by the horizon radiates like the neighbourhood's mean
 // radiosity (docs/sim.md, "Interreflection").
-cv::Mat Renderer::render_lamp(int lamp, const LampShading& lit) const {
+cv::Mat Renderer::render_lit(const SimLamp& lamp, const LampShading& lit) const {
   const OpticsParams& optics = setup_.optics;
-  const double stray =
-      optics.stray_light * irradiance_at_origin(setup_.lamps[static_cast<std::size_t>(lamp)]);
+  const double stray = optics.stray_light * irradiance_at_origin(lamp);
   const cv::Mat& albedo = surface_.albedo;
   cv::Mat incident = lit.irradiance + stray * surface_.sky_view;
   if (optics.interreflection > 0.0) {
@@ -99,6 +97,12 @@ cv::Mat Renderer::render_lamp(int lamp, const LampShading& lit) const {
   }
   return albedo.mul(incident).mul(vignetting_of(setup_.camera, optics.vignetting));
 }
+
+LampShading Renderer::shade(const SimLamp& lamp) const {
+  return detail::shade(field_, surface_, lamp);
+}
+
+cv::Mat Renderer::render(const SimLamp& lamp) const { return render_lit(lamp, shade(lamp)); }
 
 cv::Mat Renderer::radiance(const std::vector<bool>& lamps_on) const {
   cv::Mat sum = cv::Mat::zeros(setup_.camera.height, setup_.camera.width, CV_32FC1);

@@ -69,8 +69,13 @@ class Renderer {
   // Lamps add: the sum of the single-lamp images.
   cv::Mat radiance(const std::vector<bool>& lamps_on) const;
 
+  // Any other light, uncached: the ground truth at novel lights (a lamp far
+  // away stands in for a directional light).
+  LampShading shade(const SimLamp& lamp) const;
+  cv::Mat render(const SimLamp& lamp) const;
+
  private:
-  cv::Mat render_lamp(int lamp, const LampShading& lit) const;
+  cv::Mat render_lit(const SimLamp& lamp, const LampShading& lit) const;
 
   RenderSetup setup_;
   HeightField field_;

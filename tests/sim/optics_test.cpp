@@ -130,6 +130,19 @@ TEST(Optics, ShadowsAreNotBlack) {
   EXPECT_LT(shadow, 0.3F * lit);
 }
 
+// The lens's natural fall-off: cos^4 of the angle off the axis at full strength.
+TEST(Optics, VignettingFollowsCosFourth) {
+  RenderSetup setup = small_setup();
+  setup.lamps = {lamp_at(0.0, 90.0, 1e6)};  // far overhead: even light
+  const cv::Mat flat = Renderer(white_reference_scene(), setup).radiance(0).clone();
+  setup.optics.vignetting = 1.0;
+  const cv::Mat vignetted = Renderer(white_reference_scene(), setup).radiance(0);
+  const cv::Vec3d corner_ray = setup.camera.ray(0, 0);
+  const double cos2 = 1.0 / corner_ray.dot(corner_ray);
+  EXPECT_NEAR(vignetted.at<float>(0, 0) / flat.at<float>(0, 0), cos2 * cos2, 1e-5);
+  EXPECT_NEAR(vignetted.at<float>(120, 160) / flat.at<float>(120, 160), 1.0, 1e-4);
+}
+
 // A tall box leans outward in the image: its top is seen farther from the centre.
 TEST(Optics, PerspectiveMakesTallBoxesLean) {
   const RenderSetup setup = small_setup();

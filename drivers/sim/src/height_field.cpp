@@ -99,11 +99,12 @@ float HeightField::max_near(int level, double x_mm, double y_mm) const {
   const cv::Mat& blocks = pyramid_.levels[static_cast<std::size_t>(level)];
   const double fc = (x_mm - spec_.area_mm.x) / spec_.cell_mm;
   const double fr = (spec_.area_mm.y + spec_.area_mm.height - y_mm) / spec_.cell_mm;
+  // Off the grid, cells near its edge may still be within reach.
+  if (!(fc >= 0.0 && fr >= 0.0 && fc < height_.cols && fr < height_.rows)) {
+    return max_height_;
+  }
   const int c = static_cast<int>(fc) >> level;
   const int r = static_cast<int>(fr) >> level;
-  if (fc < 0.0 || fr < 0.0 || c >= blocks.cols || r >= blocks.rows) {
-    return max_height_;  // near the edge, inside cells may be within reach
-  }
   return blocks.at<float>(r, c);
 }
 

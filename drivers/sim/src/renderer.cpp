@@ -74,7 +74,8 @@ const cv::Mat& Renderer::radiance(int lamp) const {
   const std::lock_guard lock(cache_mutex_);
   auto& cached = radiance_[static_cast<std::size_t>(lamp)];
   if (!cached) {
-    cached = std::make_unique<cv::Mat>(render_lit(setup_.lamps[static_cast<std::size_t>(lamp)], lit));
+    cached =
+        std::make_unique<cv::Mat>(render_lit(setup_.lamps[static_cast<std::size_t>(lamp)], lit));
   }
   return *cached;
 }
@@ -102,7 +103,9 @@ LampShading Renderer::shade(const SimLamp& lamp) const {
   return detail::shade(field_, surface_, lamp);
 }
 
-cv::Mat Renderer::render(const SimLamp& lamp) const { return render_lit(lamp, shade(lamp)); }
+cv::Mat Renderer::render(const SimLamp& lamp) const {
+  return render_lit(lamp, shade(lamp));
+}
 
 cv::Mat Renderer::radiance(const std::vector<bool>& lamps_on) const {
   cv::Mat sum = cv::Mat::zeros(setup_.camera.height, setup_.camera.width, CV_32FC1);

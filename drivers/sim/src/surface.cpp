@@ -97,28 +97,38 @@ SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera) 
   return view;
 }
 
+namespace {
+
+// Direct light at one pixel: attached, cast or lit.
+void shade_pixel(const HeightField& field, const SurfaceView& surface, const SimLamp& lamp, int row,
+                 int col, LampShading& out) {
+  const cv::Vec3d p(surface.point_mm.at<cv::Vec3f>(row, col));
+  const cv::Vec3d n(surface.normal.at<cv::Vec3f>(row, col));
+  const cv::Vec3d to_lamp = lamp.position_mm - p;
+  const double distance2 = to_lamp.dot(to_lamp);
+  const double cosine = n.dot(to_lamp) / std::sqrt(distance2);
+  float irradiance = 0.0F;
+  if (cosine <= 0.0) {
+    out.attached.at<std::uint8_t>(row, col) = 255;
+  } else if (blocked(field, {p[0], p[1], p[2]}, lamp.position_mm)) {
+    out.cast.at<std::uint8_t>(row, col) = 255;
+  } else {
+    const double scale = lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm;
+    irradiance = static_cast<float>(scale * cosine / distance2);
+  }
+  out.irradiance.at<float>(row, col) = irradiance;
+}
+
+}  // namespace
+
 LampShading shade(const HeightField& field, const SurfaceView& surface, const SimLamp& lamp) {
   const cv::Size size = surface.albedo.size();
   LampShading out{cv::Mat(size, CV_32FC1), cv::Mat::zeros(size, CV_8UC1),
                   cv::Mat::zeros(size, CV_8UC1)};
-  const double scale = lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm;
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       for (int col = 0; col < size.width; ++col) {
-        const cv::Vec3d p(surface.point_mm.at<cv::Vec3f>(row, col));
-        const cv::Vec3d n(surface.normal.at<cv::Vec3f>(row, col));
-        const cv::Vec3d to_lamp = lamp.position_mm - p;
-        const double distance2 = to_lamp.dot(to_lamp);
-        const double cosine = n.dot(to_lamp) / std::sqrt(distance2);
-        float irradiance = 0.0F;
-        if (cosine <= 0.0) {
-          out.attached.at<std::uint8_t>(row, col) = 255;
-        } else if (blocked(field, {p[0], p[1], p[2]}, lamp.position_mm)) {
-          out.cast.at<std::uint8_t>(row, col) = 255;
-        } else {
-          irradiance = static_cast<float>(scale * cosine / distance2);
-        }
-        out.irradiance.at<float>(row, col) = irradiance;
+        shade_pixel(field, surface, lamp, row, col, out);
       }
     }
   });

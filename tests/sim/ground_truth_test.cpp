@@ -65,6 +65,49 @@ TEST(GroundTruth, HorizonOfBumpFlank) {
   EXPECT_LT(horizon_elevation_deg(field, {0.0, 0.0}, 0.0), 0.5);
 }
 
+// The swept horizon maps agree with a direct march from the same point, on
+// continuously bumpy relief.
+TEST(GroundTruth, SweptHorizonsAgreeWithMarching) {
+  const RenderSetup setup = small_setup();
+  const Renderer renderer(preset_scene("plaster"), setup);
+  const GroundTruth truth = ground_truth(renderer);
+  cv::RNG rng(3);
+  std::vector<double> errors;
+  for (int i = 0; i < 400; ++i) {
+    const int row = rng.uniform(20, 220);
+    const int col = rng.uniform(20, 300);
+    const int k = rng.uniform(0, 8);
+    const cv::Vec3f p = renderer.surface().point_mm.at<cv::Vec3f>(row, col);
+    const double marched = horizon_elevation_deg(renderer.height_field(), {p[0], p[1]}, 45.0 * k);
+    errors.push_back(std::abs(
+        marched - truth.horizons[static_cast<std::size_t>(k)].elevation_deg.at<float>(row, col)));
+  }
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.3);
+  EXPECT_LT(errors[errors.size() * 95 / 100], 1.5);
+}
+
+// A far light (directional) at a standard azimuth shadows a pixel exactly when
+// its elevation is below the horizon there (attached shadows included): the
+// maps and the renderer agree.
+TEST(GroundTruth, HorizonPredictsTheRenderedShadows) {
+  const RenderSetup setup = small_setup();
+  const Renderer renderer(preset_scene("small-objects"), setup);
+  const GroundTruth truth = ground_truth(renderer);
+  for (const int k : {0, 3, 6}) {
+    const double elevation = 30.0;
+    const LampShading shading = renderer.shade(testing::lamp_at(45.0 * k, elevation, 1e6));
+    const cv::Mat shadowed = shading.cast | shading.attached;
+    const cv::Mat predicted = truth.horizons[static_cast<std::size_t>(k)].elevation_deg > elevation;
+    const int disagree = cv::countNonZero(shadowed != predicted);
+    const int shadow = cv::countNonZero(shadowed);
+    EXPECT_GT(shadow, 300);
+    // Measured 4-6 %: pixels within a cell of a wall, where the horizon changes
+    // by degrees across one cell and is interpolated.
+    EXPECT_LT(disagree, shadow * 8 / 100) << "azimuth " << 45 * k;
+  }
+}
+
 TEST(GroundTruth, NormalsOfHemisphereMatchTheSphere) {
   const RenderSetup setup = small_setup();
   const double radius = 25.0;

@@ -32,6 +32,14 @@ void view_pixel(const HeightField& field, const PinholeCamera& camera, int row, 
   view.albedo.at<float>(row, col) = footprint_albedo(field, p, camera.pixel_mm(p.z));
 }
 
+// How steeply the tangent plane rises toward a direction: the horizon's limit as
+// t -> 0, which the sweep (starting one cell away) cannot see on its own. It
+// keeps the horizon consistent with the attached shadows of the same normal.
+double rise_toward(const cv::Vec3f& normal, const cv::Vec2d& dir) {
+  const double along = normal[0] * dir[0] + normal[1] * dir[1];
+  return -along / std::max(static_cast<double>(normal[2]), 1e-6);
+}
+
 // The exact horizon toward one compass direction, swept on the grid and
 // sampled at each pixel's visible point.
 void view_horizon(const HeightField& field, int k, SurfaceView& view) {
@@ -48,7 +56,8 @@ void view_horizon(const HeightField& field, int k, SurfaceView& view) {
     for (int row = rows.start; row < rows.end; ++row) {
       for (int col = 0; col < out.cols; ++col) {
         const cv::Vec3f& p = view.point_mm.at<cv::Vec3f>(row, col);
-        const double tan_h = field.sample(grid, p[0], p[1], 0.0F);
+        const double swept = field.sample(grid, p[0], p[1], 0.0F);
+        const double tan_h = std::max(swept, rise_toward(view.normal.at<cv::Vec3f>(row, col), dir));
         out.at<float>(row, col) = static_cast<float>(std::atan(tan_h) * kDegrees);
       }
     }

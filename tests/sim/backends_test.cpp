@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "horizon/drivers/hardware_fault.hpp"
+#include "horizon/sim/session_render.hpp"
 #include "horizon/sim/sim_camera.hpp"
 #include "horizon/sim/sim_relay_bank.hpp"
 #include "sim_test_support.hpp"
@@ -268,6 +269,46 @@ TEST(SimCamera, NoiseIsFreshPerFrameAndReproducible) {
   const ExposedFrame direct =
       bench_frame(*bench, Exposure{}, sensor_preset(NoisePreset::Realistic), 1, 0);
   EXPECT_EQ(cv::norm(a1, direct.image, cv::NORM_INF), 0.0) << "the same frame horizon synth writes";
+}
+
+}  // namespace
+}  // namespace horizon::sim
+
+namespace horizon::sim {
+namespace {
+
+// The in-memory session: every image, in capture order, each the frame a sim
+// camera would deliver first for that bench state.
+TEST(SessionRender, RendersEveryImageOfASession) {
+  auto bench = std::make_shared<SimBench>(
+      BenchParams{testing::small_setup(), preset_scene("grooves"), {}, 1.0});
+  std::vector<std::string> order;
+  const SensorParams sensor = sensor_preset(NoisePreset::Realistic);
+  const SyntheticSession session = render_session(
+      *bench, Exposure{}, sensor, 5, [&](const std::string& name, int index, int total) {
+        order.push_back(name);
+        EXPECT_EQ(index, static_cast<int>(order.size()));
+        EXPECT_EQ(total, 18);
+      });
+  ASSERT_EQ(order.size(), 18U);
+  EXPECT_EQ(order.front(), "white/N");
+  EXPECT_EQ(order[8], "checkerboard");
+  EXPECT_EQ(order.back(), "dark");
+  EXPECT_EQ(session.white.size(), 8U);
+  EXPECT_EQ(session.target.size(), 8U);
+  EXPECT_LT(cv::mean(session.dark)[0], 0.01 * cv::mean(session.white.at("N"))[0]);
+  EXPECT_GT(cv::mean(session.white.at("SW"))[0], 0.3 * 65535);
+  // A camera capturing the scene under lamp E gets the same frame first.
+  bench->set_lamp(2, true);
+  SimCameraParams params;
+  params.sensor = sensor;
+  params.seed = 5;
+  params.sleep = false;
+  SimCamera camera(bench, params);
+  camera.open();
+  EXPECT_EQ(
+      cv::norm(camera.capture(std::chrono::seconds(1)).image, session.target.at("E"), cv::NORM_INF),
+      0.0);
 }
 
 }  // namespace

@@ -100,7 +100,7 @@ cv::Mat Renderer::render_lit(const SimLamp& lamp, const LampShading& lit) const 
 }
 
 LampShading Renderer::shade(const SimLamp& lamp) const {
-  return detail::shade(field_, surface_, lamp);
+  return detail::shade(field_, setup_.camera, surface_, lamp);
 }
 
 cv::Mat Renderer::render(const SimLamp& lamp) const {

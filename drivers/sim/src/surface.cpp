@@ -106,41 +106,39 @@ SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera) 
   return view;
 }
 
-namespace {
-
-// Direct light at one pixel: attached, cast or lit.
-void shade_pixel(const HeightField& field, const SurfaceView& surface, const SimLamp& lamp, int row,
-                 int col, LampShading& out) {
-  const cv::Vec3d p(surface.point_mm.at<cv::Vec3f>(row, col));
-  const cv::Vec3d n(surface.normal.at<cv::Vec3f>(row, col));
+Direct direct_light(const HeightField& field, const cv::Vec3d& p, const cv::Vec3d& n,
+                    const SimLamp& lamp) {
   const cv::Vec3d to_lamp = lamp.position_mm - p;
   const double distance2 = to_lamp.dot(to_lamp);
   const double cosine = n.dot(to_lamp) / std::sqrt(distance2);
-  float irradiance = 0.0F;
   if (cosine <= 0.0) {
-    out.attached.at<std::uint8_t>(row, col) = 255;
-  } else if (blocked(field, {p[0], p[1], p[2]}, lamp.position_mm)) {
-    out.cast.at<std::uint8_t>(row, col) = 255;
-  } else {
-    const double scale = lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm;
-    irradiance = static_cast<float>(scale * cosine / distance2);
+    return {Light::Attached, 0.0F};
   }
-  out.irradiance.at<float>(row, col) = irradiance;
+  if (blocked(field, {p[0], p[1], p[2]}, lamp.position_mm)) {
+    return {Light::Cast, 0.0F};
+  }
+  const double scale = lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm;
+  return {Light::Lit, static_cast<float>(scale * cosine / distance2)};
 }
 
-}  // namespace
-
-LampShading shade(const HeightField& field, const SurfaceView& surface, const SimLamp& lamp) {
+LampShading shade(const HeightField& field, const PinholeCamera& camera, const SurfaceView& surface,
+                  const SimLamp& lamp) {
   const cv::Size size = surface.albedo.size();
   LampShading out{cv::Mat(size, CV_32FC1), cv::Mat::zeros(size, CV_8UC1),
                   cv::Mat::zeros(size, CV_8UC1)};
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       for (int col = 0; col < size.width; ++col) {
-        shade_pixel(field, surface, lamp, row, col, out);
+        const Direct direct =
+            direct_light(field, cv::Vec3d(surface.point_mm.at<cv::Vec3f>(row, col)),
+                         cv::Vec3d(surface.normal.at<cv::Vec3f>(row, col)), lamp);
+        out.irradiance.at<float>(row, col) = direct.irradiance;
+        out.cast.at<std::uint8_t>(row, col) = direct.state == Light::Cast ? 255 : 0;
+        out.attached.at<std::uint8_t>(row, col) = direct.state == Light::Attached ? 255 : 0;
       }
     }
   });
+  integrate_edges(field, camera, surface, lamp, out);
   return out;
 }
 

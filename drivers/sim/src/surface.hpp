@@ -8,7 +8,26 @@ namespace horizon::sim::detail {
 // including the exact horizons and the sky view they imply.
 SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera);
 
-// One lamp's direct irradiance and shadow masks over the visible surface.
-LampShading shade(const HeightField& field, const SurfaceView& surface, const SimLamp& lamp);
+enum class Light : std::uint8_t { Lit, Cast, Attached };
+
+struct Direct {
+  Light state;
+  float irradiance;  // 0 unless lit
+};
+
+// The direct light of a lamp at a surface point with normal n.
+Direct direct_light(const HeightField& field, const cv::Vec3d& p, const cv::Vec3d& n,
+                    const SimLamp& lamp);
+
+// One lamp's direct irradiance and shadow masks over the visible surface. The
+// masks are those of each pixel's centre; the irradiance integrates the pixel.
+LampShading shade(const HeightField& field, const PinholeCamera& camera, const SurfaceView& surface,
+                  const SimLamp& lamp);
+
+// A pixel integrates the light over its area: where the light's state or the
+// surface changes within a pixel's neighbourhood (shadow edges, silhouettes),
+// the irradiance becomes the mean over 2 x 2 sub-pixel rays. The masks stay.
+void integrate_edges(const HeightField& field, const PinholeCamera& camera,
+                     const SurfaceView& surface, const SimLamp& lamp, LampShading& shading);
 
 }  // namespace horizon::sim::detail

@@ -19,7 +19,7 @@ double clearance(const HeightField& field, const cv::Point3d& p) {
 // Refines a crossing between a z above the surface and one at or below it.
 cv::Point3d bisect(const HeightField& field, const cv::Point3d& origin, const cv::Vec3d& ray,
                    double z_above, double z_below) {
-  for (int i = 0; i < 12; ++i) {
+  for (int i = 0; i < 10; ++i) {
     const double z = 0.5 * (z_above + z_below);
     (clearance(field, along(origin, ray, z)) > 0.0 ? z_above : z_below) = z;
   }
@@ -114,7 +114,7 @@ bool blocked(const HeightField& field, const cv::Point3d& point, const cv::Vec3d
   const double reach = std::max(std::hypot(toward[0], toward[1]), 1e-9);
   const double rise = (lamp_mm[2] - point.z) / reach;  // mm up per mm across
   // Beyond this the ray is above the highest point of the scene.
-  const double end = std::min(reach, (field.max_height() - point.z) / rise);
+  const double end = rise > 0.0 ? std::min(reach, (field.max_height() - point.z) / rise) : reach;
   const double start_z = point.z + 0.02 * field.cell_mm() + 1e-4;
   const auto line = [&](double t) { return start_z + t * rise; };
   bool hit = false;

@@ -17,6 +17,7 @@ function(horizon_test_suite name dir)
 endfunction()
 
 horizon_test_suite(horizon_common_tests common horizon_common)
+target_compile_definitions(horizon_common_tests PRIVATE HORIZON_EXPECTED_VERSION="${PROJECT_VERSION}")
 horizon_test_suite(horizon_config_tests config horizon_config)
 horizon_test_suite(horizon_pipeline_tests pipeline horizon_pipeline)
 if(TARGET horizon_sim)
@@ -27,6 +28,8 @@ horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 # Whole-tree checks and command-line tests, run as scripts.
 add_test(NAME dependencies_match_find_calls
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_dependencies.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME dependency_check_catches_drift
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_dependencies_selftest.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME include_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_include_rules.sh ${PROJECT_SOURCE_DIR})
 file(GLOB HORIZON_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)

@@ -57,7 +57,8 @@ CorrectedImage correct_with_reference(const LinearImage& target, const LinearIma
   check_sizes(target, white, dark);
   const double level = reference_level(white.value, dark);
   if (level <= 0.0) {
-    throw std::invalid_argument("the white reference is black: the lamp did not light it");
+    throw std::invalid_argument(
+        "the white reference is black: the lamp did not light it (dead bulb, relay or wiring?)");
   }
   const auto min_reference = static_cast<float>(params.min_reference_fraction * level);
   const cv::Size size = target.value.size();

@@ -10,96 +10,37 @@
 #include <cmath>
 #include <vector>
 
+#include "analytic_bench.hpp"
 #include "horizon/pipeline/geometry.hpp"
 
 namespace horizon::pipeline {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::vector<cv::Vec3d> standard_lamps() {
-  std::vector<cv::Vec3d> lamps;
-  for (int k = 0; k < 8; ++k) {
-    const double azimuth = k * kPi / 4.0;  // compass: N = +y, E = +x
-    lamps.emplace_back(495.0 * std::sin(azimuth), 495.0 * std::cos(azimuth), 495.0);
-  }
-  return lamps;
-}
-
-// 0.1 mm per pixel, origin at the image centre, y up.
-cv::Matx33d test_homography(cv::Size size) {
-  return {0.1, 0.0, -0.05 * (size.width - 1), 0.0, -0.1, 0.05 * (size.height - 1), 0.0, 0.0, 1.0};
-}
-
-struct Scene {
-  cv::Mat normals;  // CV_32FC3
-  cv::Mat albedo;   // CV_32FC1
-};
-
-// A spherical cap of radius 6 mm rising 3 mm at the centre, on a plane whose
-// albedo alternates between 0.3 and 0.8 in 2 mm squares.
-Scene bump_scene(cv::Size size, const cv::Matx33d& h) {
-  Scene scene{cv::Mat(size, CV_32FC3), cv::Mat(size, CV_32FC1)};
-  const double radius = 6.0, centre_below = 3.0;
-  for (int row = 0; row < size.height; ++row) {
-    for (int col = 0; col < size.width; ++col) {
-      const cv::Point2d p = pixel_to_world(h, col, row);
-      const double r2 = p.x * p.x + p.y * p.y;
-      cv::Vec3f n(0, 0, 1);
-      if (r2 < radius * radius - centre_below * centre_below) {
-        const double z = std::sqrt(radius * radius - r2);
-        n = cv::Vec3f(static_cast<float>(p.x / radius), static_cast<float>(p.y / radius),
-                      static_cast<float>(z / radius));
-      }
-      scene.normals.at<cv::Vec3f>(row, col) = n;
-      const bool dark =
-          (static_cast<int>(std::floor(p.x / 2.0)) + static_cast<int>(std::floor(p.y / 2.0))) % 2 ==
-          0;
-      scene.albedo.at<float>(row, col) = dark ? 0.3f : 0.8f;
-    }
-  }
-  return scene;
-}
-
-LinearImage render(const Scene& scene, const cv::Vec3d& lamp, const cv::Matx33d& h, bool white) {
-  const cv::Size size = scene.albedo.size();
-  LinearImage image{cv::Mat(size, CV_32FC1), cv::Mat::zeros(size, CV_8UC1)};
-  for (int row = 0; row < size.height; ++row) {
-    for (int col = 0; col < size.width; ++col) {
-      const cv::Point2d p = pixel_to_world(h, col, row);
-      const LampRay ray = lamp_ray(lamp, static_cast<float>(p.x), static_cast<float>(p.y));
-      const float falloff = 2.0e5f / (ray.distance_mm * ray.distance_mm);
-      const cv::Vec3f n = white ? cv::Vec3f(0, 0, 1) : scene.normals.at<cv::Vec3f>(row, col);
-      const float rho = white ? 1.0f : scene.albedo.at<float>(row, col);
-      image.value.at<float>(row, col) = rho * std::max(0.0f, n.dot(ray.direction)) * falloff;
-    }
-  }
-  return image;
-}
+using testing::AnalyticScene;
+using testing::angle_deg;
+using testing::standard_lamps;
+using testing::test_homography;
 
 struct Captured {
   std::vector<CorrectedImage> corrected;
   std::vector<cv::Vec3d> lamps;
   cv::Matx33d h;
-  Scene scene;
+  AnalyticScene scene;
 };
 
 Captured capture(cv::Size size) {
   Captured c{{}, standard_lamps(), test_homography(size), {}};
-  c.scene = bump_scene(size, c.h);
+  c.scene = testing::bump_scene(size, c.h);
+  const AnalyticScene white = testing::flat_white_scene(size);
   for (const auto& lamp : c.lamps) {
-    c.corrected.push_back(correct_with_reference(
-        render(c.scene, lamp, c.h, false), render(c.scene, lamp, c.h, true), cv::Mat(), lamp, c.h));
+    c.corrected.push_back(correct_with_reference(testing::render(c.scene, lamp, c.h),
+                                                 testing::render(white, lamp, c.h), cv::Mat(), lamp,
+                                                 c.h));
   }
   return c;
 }
 
-double angle_deg(const cv::Vec3f& a, const cv::Vec3f& b) {
-  const double cosine = std::clamp(static_cast<double>(a.dot(b)), -1.0, 1.0);
-  return std::acos(cosine) * 180.0 / kPi;
-}
-
-double max_angle_error(const NormalMaps& maps, const Scene& scene) {
+double max_angle_error(const NormalMaps& maps, const AnalyticScene& scene) {
   double worst = 0.0;
   for (int row = 0; row < scene.albedo.rows; ++row) {
     for (int col = 0; col < scene.albedo.cols; ++col) {
@@ -114,10 +55,10 @@ double max_angle_error(const NormalMaps& maps, const Scene& scene) {
 TEST(PhotometricStereo, WhiteReferenceAsTargetGivesZEverywhere) {
   const cv::Size size(160, 120);
   const cv::Matx33d h = test_homography(size);
-  Scene flat_white{cv::Mat(size, CV_32FC3, cv::Scalar(0, 0, 1)), cv::Mat(size, CV_32FC1, 1.0)};
+  const AnalyticScene flat_white = testing::flat_white_scene(size);
   std::vector<CorrectedImage> corrected;
   for (const auto& lamp : standard_lamps()) {
-    const LinearImage white = render(flat_white, lamp, h, true);
+    const LinearImage white = testing::render(flat_white, lamp, h);
     corrected.push_back(correct_with_reference(white, white, cv::Mat(), lamp, h));
   }
   const NormalMaps maps = estimate_normals(corrected, standard_lamps(), h);

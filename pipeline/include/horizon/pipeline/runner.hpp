@@ -1,0 +1,66 @@
+#pragma once
+
+// The pipeline's single entry point: a loaded session in, every intermediate
+// and the maps out. Used in-process by the daemon and offline by
+// `horizon process`.
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/io/maps.hpp"
+#include "horizon/pipeline/io/session.hpp"
+#include "horizon/pipeline/linearise.hpp"
+#include "horizon/pipeline/normals.hpp"
+#include "horizon/pipeline/reference.hpp"
+
+namespace horizon::pipeline {
+
+// Every parameter of every stage, in one place (docs/pipeline.md).
+struct PipelineParams {
+  LinearisationParams linearisation;
+  GeometryParams geometry;
+  ReferenceParams reference;
+  NormalParams normals;
+};
+
+nlohmann::json to_json(const PipelineParams& params);
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0.0;
+};
+
+struct PipelineResult {
+  PlaneGeometry geometry;
+  std::vector<std::string> lamp_names;       // standard order N, NE, ... NW
+  std::vector<cv::Vec3d> lamp_positions_mm;  // same order
+  std::vector<CorrectedImage> corrected;     // same order
+  NormalMaps normals;
+  std::vector<StageTiming> timings;
+};
+
+// A session the pipeline cannot process; what() says why and names the lamp or image.
+class PipelineError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Called with a stage name and the fraction of the whole run done so far.
+using ProgressCallback = std::function<void(std::string_view stage, double fraction)>;
+
+// The pipeline version recorded in maps.json.
+std::string_view pipeline_version();
+
+PipelineResult run_pipeline(const Session& session, const PipelineParams& params = {},
+                            const ProgressCallback& progress = {});
+
+// The maps folder contents for a result (horizon maps are added by later stages).
+Maps to_maps(const PipelineResult& result, const Session& session, const PipelineParams& params,
+             const std::string& session_sha256);
+
+}  // namespace horizon::pipeline

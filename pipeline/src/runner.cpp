@@ -1,0 +1,153 @@
+#include "horizon/pipeline/runner.hpp"
+
+#include <chrono>
+#include <utility>
+
+namespace horizon::pipeline {
+namespace {
+
+constexpr std::array<const char*, 8> kLampOrder{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
+
+class StageClock {
+ public:
+  StageClock(PipelineResult& result, const ProgressCallback& progress)
+      : result_(result), progress_(progress) {}
+
+  // Runs one stage, reporting its start and recording its wall time.
+  template <typename Work>
+  void run(const char* stage, double fraction_before, Work&& work) {
+    if (progress_)
+      progress_(stage, fraction_before);
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    result_.timings.push_back({stage, elapsed.count()});
+  }
+
+ private:
+  PipelineResult& result_;
+  const ProgressCallback& progress_;
+};
+
+PlaneGeometry session_geometry(const Session& session, const GeometryParams& params) {
+  const SessionGeometry& geometry = session.manifest.geometry;
+  try {
+    if (geometry.homography_px_to_mm)
+      return explicit_geometry(*geometry.homography_px_to_mm);
+    if (!geometry.checkerboard) {
+      throw PipelineError(
+          "session.json has no geometry: it needs a checkerboard block or "
+          "homography_px_to_mm");
+    }
+    if (session.images.checkerboard.empty()) {
+      throw PipelineError("session has no checkerboard image (" + geometry.checkerboard->image +
+                          ")");
+    }
+    const CheckerboardSpec board{geometry.checkerboard->inner_cols,
+                                 geometry.checkerboard->inner_rows,
+                                 geometry.checkerboard->square_mm};
+    return fit_checkerboard(session.images.checkerboard, board, params);
+  } catch (const GeometryError& error) {
+    throw PipelineError(std::string("geometry: ") + error.what());
+  }
+}
+
+const cv::Mat& lamp_image(const std::map<std::string, cv::Mat>& images, const std::string& lamp,
+                          const char* kind) {
+  const auto it = images.find(lamp);
+  if (it == images.end() || it->second.empty()) {
+    throw PipelineError(std::string("session has no ") + kind + " image for lamp " + lamp);
+  }
+  return it->second;
+}
+
+void collect_lamps(const Session& session, PipelineResult& result) {
+  for (const char* name : kLampOrder) {
+    bool found = false;
+    for (const SessionLamp& lamp : session.manifest.lamps) {
+      if (lamp.name != name)
+        continue;
+      result.lamp_names.emplace_back(name);
+      result.lamp_positions_mm.push_back(lamp.position_mm);
+      found = true;
+    }
+    if (!found)
+      throw PipelineError(std::string("session.json has no lamp ") + name);
+  }
+}
+
+CorrectedImage correct_lamp(const Session& session, size_t k, const cv::Mat& dark,
+                            const PipelineResult& result, const PipelineParams& params) {
+  const std::string& lamp = result.lamp_names[k];
+  const SessionCamera& camera = session.manifest.camera;
+  const LinearImage target =
+      linearise(lamp_image(session.images.target, lamp, "target"), camera, params.linearisation);
+  const LinearImage white = linearise(lamp_image(session.images.white, lamp, "white reference"),
+                                      camera, params.linearisation);
+  try {
+    return correct_with_reference(target, white, dark, result.lamp_positions_mm[k],
+                                  result.geometry.px_to_mm, params.reference);
+  } catch (const std::invalid_argument& error) {
+    throw PipelineError("lamp " + lamp + ": " + error.what());
+  }
+}
+
+}  // namespace
+
+std::string_view pipeline_version() {
+  return "horizon-pipeline/0.1";
+}
+
+nlohmann::json to_json(const PipelineParams& p) {
+  return {
+      {"linearisation", {{"saturation_fraction", p.linearisation.saturation_fraction}}},
+      {"geometry", {{"max_rms_mm", p.geometry.max_rms_mm}}},
+      {"reference", {{"min_reference_fraction", p.reference.min_reference_fraction}}},
+      {"normals",
+       {{"min_lamps", p.normals.min_lamps},
+        {"shadow_fraction", p.normals.shadow_fraction},
+        {"shadow_ratio", p.normals.shadow_ratio},
+        {"min_cosine", p.normals.min_cosine}}},
+  };
+}
+
+PipelineResult run_pipeline(const Session& session, const PipelineParams& params,
+                            const ProgressCallback& progress) {
+  PipelineResult result;
+  StageClock clock(result, progress);
+  collect_lamps(session, result);
+  clock.run("geometry", 0.0, [&] { result.geometry = session_geometry(session, params.geometry); });
+  clock.run("reference", 0.1, [&] {
+    cv::Mat dark;
+    if (!session.images.dark.empty()) {
+      dark = linearise(session.images.dark, session.manifest.camera, params.linearisation).value;
+    }
+    for (size_t k = 0; k < result.lamp_names.size(); ++k) {
+      result.corrected.push_back(correct_lamp(session, k, dark, result, params));
+    }
+  });
+  clock.run("normals", 0.5, [&] {
+    result.normals = estimate_normals(result.corrected, result.lamp_positions_mm,
+                                      result.geometry.px_to_mm, params.normals);
+  });
+  if (progress)
+    progress("done", 1.0);
+  return result;
+}
+
+Maps to_maps(const PipelineResult& result, const Session& session, const PipelineParams& params,
+             const std::string& session_sha256) {
+  Maps maps;
+  maps.width = result.normals.normals.cols;
+  maps.height = result.normals.normals.rows;
+  maps.homography_px_to_mm = result.geometry.px_to_mm;
+  maps.normals = result.normals.normals;
+  maps.albedo = result.normals.albedo;
+  maps.session_id = session.manifest.id;
+  maps.session_sha256 = session_sha256;
+  maps.pipeline_version = std::string(pipeline_version());
+  maps.pipeline_parameters = to_json(params);
+  return maps;
+}
+
+}  // namespace horizon::pipeline

@@ -16,10 +16,15 @@ function(horizon_test_suite name dir)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# Closed-form test scenes for the pipeline, shared by its tests and benchmarks.
+add_library(horizon_test_support support/analytic_bench.cpp)
+target_include_directories(horizon_test_support PUBLIC support)
+target_link_libraries(horizon_test_support PUBLIC horizon_pipeline PRIVATE horizon_warnings)
+
 horizon_test_suite(horizon_common_tests common horizon_common)
 target_compile_definitions(horizon_common_tests PRIVATE HORIZON_EXPECTED_VERSION="${PROJECT_VERSION}")
 horizon_test_suite(horizon_config_tests config horizon_config)
-horizon_test_suite(horizon_pipeline_tests pipeline horizon_pipeline)
+horizon_test_suite(horizon_pipeline_tests pipeline horizon_pipeline horizon_test_support)
 if(TARGET horizon_sim)
   horizon_test_suite(horizon_sim_tests sim horizon_sim)
 endif()

@@ -1,5 +1,6 @@
 #include "horizon/pipeline/geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -18,18 +19,44 @@ cv::Mat to_8bit(const cv::Mat& image) {
   return out;
 }
 
-std::vector<cv::Point2f> find_corners(const cv::Mat& gray, const CheckerboardSpec& board) {
+// The detector's cost grows with the image, and a board seen at a megapixel is
+// still found reliably, so detection runs on a copy of about a megapixel and
+// only the sub-pixel refinement at full resolution.
+constexpr double kDetectionPixels = 1.2e6;
+
+std::vector<cv::Point2f> detect_corners(const cv::Mat& gray, const CheckerboardSpec& board) {
+  const double scale =
+      std::min(1.0, std::sqrt(kDetectionPixels / static_cast<double>(gray.total())));
+  cv::Mat small = gray;
+  if (scale < 1.0)
+    cv::resize(gray, small, cv::Size(), scale, scale, cv::INTER_AREA);
   std::vector<cv::Point2f> corners;
-  const cv::Size pattern(board.inner_cols, board.inner_rows);
   const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
-  if (!cv::findChessboardCorners(gray, pattern, corners, flags)) {
+  if (!cv::findChessboardCorners(small, {board.inner_cols, board.inner_rows}, corners, flags)) {
+    return {};
+  }
+  for (auto& corner : corners) {
+    // Pixel centres sit at integer coordinates, so scaling is about -0.5.
+    corner =
+        (corner + cv::Point2f(0.5f, 0.5f)) / static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
+  }
+  return corners;
+}
+
+std::vector<cv::Point2f> find_corners(const cv::Mat& gray, const CheckerboardSpec& board) {
+  std::vector<cv::Point2f> corners = detect_corners(gray, board);
+  if (corners.empty()) {
     throw GeometryError("checkerboard with " + std::to_string(board.inner_cols) + "x" +
                         std::to_string(board.inner_rows) +
                         " inner corners not found in the checkerboard image: check that the "
                         "whole board is in view, flat and evenly lit, and that inner_corners "
                         "in session.json matches the printed board");
   }
-  cv::cornerSubPix(gray, corners, cv::Size(5, 5), cv::Size(-1, -1),
+  // The refinement window must stay inside one square: a quarter of the
+  // smallest corner spacing, at least the classic 5 px.
+  const double spacing = cv::norm(corners[1] - corners[0]);
+  const int half_window = std::max(5, static_cast<int>(spacing / 4.0));
+  cv::cornerSubPix(gray, corners, cv::Size(half_window, half_window), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 50, 1e-3));
   return corners;
 }

@@ -18,28 +18,61 @@ struct PixelSamples {
   std::array<bool, kMaxLamps> usable;
 };
 
+// A symmetric 3x3 matrix by its six distinct entries.
+struct Sym3 {
+  float xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+
+  cv::Vec3f operator*(const cv::Vec3f& v) const {
+    return {xx * v[0] + xy * v[1] + xz * v[2], xy * v[0] + yy * v[1] + yz * v[2],
+            xz * v[0] + yz * v[1] + zz * v[2]};
+  }
+};
+
 struct Fit {
-  cv::Vec3f g;        // albedo * normal
-  cv::Matx33f a_inv;  // inverse of the normal-equation matrix, for leave-one-out predictions
+  cv::Vec3f g;  // albedo * normal
+  Sym3 a_inv;   // inverse of the normal-equation matrix, for leave-one-out predictions
   bool ok = false;
 };
+
+// The inverse by cofactors; nullopt-like `ok = false` when near singular
+// (the used lamps' directions nearly coplanar).
+bool invert(const Sym3& a, Sym3& inv) {
+  const float c_xx = a.yy * a.zz - a.yz * a.yz;
+  const float c_xy = a.xz * a.yz - a.xy * a.zz;
+  const float c_xz = a.xy * a.yz - a.xz * a.yy;
+  const float det = a.xx * c_xx + a.xy * c_xy + a.xz * c_xz;
+  if (std::abs(det) < 1e-6f)
+    return false;
+  const float r = 1.0f / det;
+  inv = {c_xx * r,
+         c_xy * r,
+         c_xz * r,
+         (a.xx * a.zz - a.xz * a.xz) * r,
+         (a.xz * a.xy - a.xx * a.yz) * r,
+         (a.xx * a.yy - a.xy * a.xy) * r};
+  return true;
+}
 
 // Least squares of l_k . g = I_k over the used lamps, through the 3x3 normal
 // equations; allocation-free.
 Fit solve(const PixelSamples& s, const std::array<bool, kMaxLamps>& used) {
-  cv::Matx33f a = cv::Matx33f::zeros();
+  Sym3 a;
   cv::Vec3f b;
   for (int k = 0; k < s.count; ++k) {
     if (!used[k])
       continue;
-    a += s.direction[k] * s.direction[k].t();
-    b += s.direction[k] * s.value[k];
+    const cv::Vec3f& l = s.direction[k];
+    a.xx += l[0] * l[0];
+    a.xy += l[0] * l[1];
+    a.xz += l[0] * l[2];
+    a.yy += l[1] * l[1];
+    a.yz += l[1] * l[2];
+    a.zz += l[2] * l[2];
+    b += l * s.value[k];
   }
-  const float det = static_cast<float>(cv::determinant(a));
-  if (std::abs(det) < 1e-6f)
-    return {};
   Fit fit;
-  fit.a_inv = a.inv(cv::DECOMP_LU);
+  if (!invert(a, fit.a_inv))
+    return fit;
   fit.g = fit.a_inv * b;
   fit.ok = fit.g[2] > 0.0f;
   return fit;
@@ -51,7 +84,7 @@ Fit solve(const PixelSamples& s, const std::array<bool, kMaxLamps>& used) {
 // fit toward itself) if that is below the ratio.
 int worst_lamp(const PixelSamples& s, const std::array<bool, kMaxLamps>& used, const Fit& fit,
                const NormalParams& params) {
-  const float albedo = static_cast<float>(cv::norm(fit.g));
+  const float albedo = std::sqrt(fit.g.dot(fit.g));
   int worst = -1;
   float worst_ratio = static_cast<float>(params.shadow_ratio);
   for (int k = 0; k < s.count; ++k) {
@@ -171,14 +204,20 @@ NormalMaps estimate_normals(const std::vector<CorrectedImage>& images,
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     PixelSamples s;
     s.count = static_cast<int>(images.size());
+    std::array<const float*, kMaxLamps> value{};
+    std::array<const uchar*, kMaxLamps> valid{};
     for (int row = rows.start; row < rows.end; ++row) {
+      for (int k = 0; k < s.count; ++k) {
+        value[k] = images[k].value.ptr<float>(row);
+        valid[k] = images[k].valid.ptr<uchar>(row);
+      }
       for (int col = 0; col < size.width; ++col) {
         const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
         for (int k = 0; k < s.count; ++k) {
           s.direction[k] =
               lamp_ray(lamps_mm[k], static_cast<float>(p.x), static_cast<float>(p.y)).direction;
-          s.value[k] = images[k].value.at<float>(row, col);
-          s.usable[k] = images[k].valid.at<uchar>(row, col) != 0;
+          s.value[k] = value[k][col];
+          s.usable[k] = valid[k][col] != 0;
         }
         store(fit_pixel(s, params), row, col, out);
       }

@@ -79,14 +79,12 @@ void collect_lamps(const Session& session, PipelineResult& result) {
 CorrectedImage correct_lamp(const Session& session, size_t k, const cv::Mat& dark,
                             const PipelineResult& result, const PipelineParams& params) {
   const std::string& lamp = result.lamp_names[k];
-  const SessionCamera& camera = session.manifest.camera;
-  const LinearImage target =
-      linearise(lamp_image(session.images.target, lamp, "target"), camera, params.linearisation);
-  const LinearImage white = linearise(lamp_image(session.images.white, lamp, "white reference"),
-                                      camera, params.linearisation);
+  const LampImages images{lamp_image(session.images.target, lamp, "target"),
+                          lamp_image(session.images.white, lamp, "white reference")};
   try {
-    return correct_with_reference(target, white, dark, result.lamp_positions_mm[k],
-                                  result.geometry.px_to_mm, params.reference);
+    return correct_with_reference(images, dark, session.manifest.camera,
+                                  result.lamp_positions_mm[k], result.geometry.px_to_mm,
+                                  params.reference, params.linearisation);
   } catch (const std::invalid_argument& error) {
     throw PipelineError("lamp " + lamp + ": " + error.what());
   }

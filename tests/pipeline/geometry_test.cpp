@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "analytic_bench.hpp"
+
 namespace horizon::pipeline {
 namespace {
 
@@ -16,32 +18,9 @@ cv::Matx33d true_homography() {
   return rotate_scale * pixel_to_centred;
 }
 
-// Renders a printed board (light squares 200, dark 40) as the camera sees it,
-// with 4x4 supersampling so edges are anti-aliased like a real image.
-// `flipped` swaps the colours, which is how the board looks turned by 180 degrees.
 cv::Mat render_board(const cv::Matx33d& px_to_mm, const CheckerboardSpec& board, bool flipped) {
-  cv::Mat image(480, 640, CV_8UC1);
-  const double half_w = 0.5 * (board.inner_cols + 1) * board.square_mm;
-  const double half_h = 0.5 * (board.inner_rows + 1) * board.square_mm;
-  for (int row = 0; row < image.rows; ++row) {
-    for (int col = 0; col < image.cols; ++col) {
-      double sum = 0;
-      for (int sy = 0; sy < 4; ++sy) {
-        for (int sx = 0; sx < 4; ++sx) {
-          const cv::Point2d p =
-              pixel_to_world(px_to_mm, col - 0.375 + 0.25 * sx, row - 0.375 + 0.25 * sy);
-          const double u = p.x + half_w, v = p.y + half_h;
-          const bool inside = u >= 0 && v >= 0 && u < 2 * half_w && v < 2 * half_h;
-          const int parity = static_cast<int>(std::floor(u / board.square_mm)) +
-                             static_cast<int>(std::floor(v / board.square_mm));
-          const bool dark = inside && ((parity % 2 == 0) != flipped);
-          sum += dark ? 40 : 200;
-        }
-      }
-      image.at<uchar>(row, col) = static_cast<uchar>(sum / 16.0);
-    }
-  }
-  return image;
+  return testing::render_checkerboard(px_to_mm, {640, 480}, board.inner_cols, board.inner_rows,
+                                      board.square_mm, flipped);
 }
 
 double max_world_error_mm(const cv::Matx33d& fitted, const cv::Matx33d& truth) {
@@ -84,6 +63,19 @@ TEST(Checkerboard, SixteenBitImagesWork) {
   render_board(true_homography(), board, false).convertTo(image16, CV_16U, 64.0);
   const PlaneGeometry geometry = fit_checkerboard(image16, board);
   EXPECT_LT(max_world_error_mm(geometry.px_to_mm, true_homography()), 0.1);
+}
+
+TEST(Checkerboard, LargeImagesAreDetectedReducedAndRefinedAtFullSize) {
+  // 2400x1800 is detected on a reduced copy; the fit must still be sub-pixel.
+  const cv::Size size(2400, 1800);
+  const cv::Matx33d truth = testing::test_homography(size, 0.04);
+  const CheckerboardSpec board{9, 6, 5.0};
+  const PlaneGeometry geometry =
+      fit_checkerboard(testing::render_checkerboard(truth, size, 9, 6, 5.0), board);
+  EXPECT_LT(geometry.rms_mm, 0.01);
+  const cv::Point2d a = pixel_to_world(geometry.px_to_mm, 1200, 900);
+  const cv::Point2d b = pixel_to_world(truth, 1200, 900);
+  EXPECT_LT(std::hypot(a.x - b.x, a.y - b.y), 0.02);  // half a pixel is 0.02 mm
 }
 
 TEST(Checkerboard, WrongCornerCountIsAClearError) {

@@ -63,44 +63,71 @@ TEST(Linearise, RefusesColourAndFloatImages) {
   EXPECT_THROW(linearisation_lut(CV_8U, camera(Response::Linear, 1.0, 1.0)), std::invalid_argument);
 }
 
-LinearImage constant(float value, cv::Size size = {8, 6}) {
-  return {cv::Mat(size, CV_32FC1, value), cv::Mat::zeros(size, CV_8UC1)};
+// A constant linear 16-bit image: `value` of full scale everywhere.
+cv::Mat constant(double value, cv::Size size = {8, 6}) {
+  return cv::Mat(size, CV_16UC1, cv::Scalar(std::round(value * 65535.0)));
 }
 
+const SessionCamera kLinear = camera(Response::Linear);
+const cv::Matx33d kUnitPixels(1, 0, 0, 0, -1, 0, 0, 0, 1);
+
 TEST(ReferenceCorrection, DividesByTheReferenceAndMultipliesByLz) {
-  const cv::Matx33d h(1, 0, 0, 0, -1, 0, 0, 0, 1);
-  const cv::Vec3d lamp(0.0, 300.0, 400.0);
+  const cv::Mat target = constant(0.2), white = constant(0.4);
   const CorrectedImage out =
-      correct_with_reference(constant(0.2f), constant(0.4f), cv::Mat(), lamp, h);
+      correct_with_reference({target, white}, cv::Mat(), kLinear, {0.0, 300.0, 400.0}, kUnitPixels);
   // At pixel (0, 0), world (0, 0): l_z = 400 / 500.
-  EXPECT_NEAR(out.value.at<float>(0, 0), 0.5 * 0.8, 1e-6);
+  EXPECT_NEAR(out.value.at<float>(0, 0), 0.5 * 0.8, 1e-4);
   EXPECT_EQ(cv::countNonZero(out.valid), 48);
 }
 
-TEST(ReferenceCorrection, SubtractsTheDarkFrameFromBoth) {
-  const cv::Matx33d h(1, 0, 0, 0, -1, 0, 0, 0, 1);
-  const cv::Mat dark(6, 8, CV_32FC1, 0.1f);
+TEST(ReferenceCorrection, UsesEachPixelsOwnLampDirection) {
+  const cv::Mat target = constant(0.2), white = constant(0.4);
   const CorrectedImage out =
-      correct_with_reference(constant(0.3f), constant(0.5f), dark, {0.0, 0.0, 100.0}, h);
-  EXPECT_NEAR(out.value.at<float>(0, 0), 0.2 / 0.4 * 1.0, 1e-6);
+      correct_with_reference({target, white}, cv::Mat(), kLinear, {0.0, 0.0, 3.0}, kUnitPixels);
+  // Pixel (4, 0) is 4 mm east of the lamp's foot: l_z = 3 / 5.
+  EXPECT_NEAR(out.value.at<float>(0, 4), 0.5 * 0.6, 1e-4);
+}
+
+TEST(ReferenceCorrection, SubtractsTheDarkFrameFromBoth) {
+  const cv::Mat dark(6, 8, CV_32FC1, cv::Scalar(0.1));
+  const cv::Mat target = constant(0.3), white = constant(0.5);
+  const CorrectedImage out =
+      correct_with_reference({target, white}, dark, kLinear, {0.0, 0.0, 100.0}, kUnitPixels);
+  EXPECT_NEAR(out.value.at<float>(0, 0), 0.2 / 0.4, 1e-4);
 }
 
 TEST(ReferenceCorrection, MasksDarkReferenceAndClippedPixels) {
-  const cv::Matx33d h(1, 0, 0, 0, -1, 0, 0, 0, 1);
-  LinearImage white = constant(0.5f);
-  white.value.at<float>(2, 3) = 0.01f;  // 2% of the median: outside the lamp's cone
-  LinearImage target = constant(0.3f);
-  target.saturated.at<uchar>(4, 4) = 255;
-  const CorrectedImage out = correct_with_reference(target, white, cv::Mat(), {0, 0, 100}, h);
+  cv::Mat white = constant(0.5);
+  white.at<ushort>(2, 3) = 650;  // 2% of the median: outside the lamp's cone
+  cv::Mat target = constant(0.3);
+  target.at<ushort>(4, 4) = 65535;
+  const CorrectedImage out =
+      correct_with_reference({target, white}, cv::Mat(), kLinear, {0, 0, 100}, kUnitPixels);
   EXPECT_EQ(out.valid.at<uchar>(2, 3), 0);
   EXPECT_EQ(out.valid.at<uchar>(4, 4), 0);
   EXPECT_EQ(cv::countNonZero(out.valid), 46);
 }
 
-TEST(ReferenceCorrection, BlackReferenceIsAClearError) {
-  const cv::Matx33d h = cv::Matx33d::eye();
-  EXPECT_THROW(correct_with_reference(constant(0.3f), constant(0.0f), cv::Mat(), {0, 0, 1}, h),
+TEST(ReferenceCorrection, UndoesTheCameraResponseFirst) {
+  // sRGB-coded images: the ratio must be taken of linear values.
+  const SessionCamera srgb = camera(Response::Srgb);
+  const cv::Mat target(4, 4, CV_8UC1, cv::Scalar(128)), white(4, 4, CV_8UC1, cv::Scalar(255));
+  const CorrectedImage out = correct_with_reference({target, white}, cv::Mat(), srgb, {0, 0, 100},
+                                                    kUnitPixels, {}, LinearisationParams{1.01});
+  EXPECT_NEAR(out.value.at<float>(0, 0), std::pow((128 / 255.0 + 0.055) / 1.055, 2.4), 1e-5);
+}
+
+TEST(ReferenceCorrection, BlackReferenceAndMismatchesAreClearErrors) {
+  const cv::Mat target = constant(0.3), black = constant(0.0);
+  EXPECT_THROW(correct_with_reference({target, black}, cv::Mat(), kLinear, {0, 0, 1}, kUnitPixels),
                std::invalid_argument);
+  const cv::Mat small = constant(0.3, {4, 4});
+  EXPECT_THROW(correct_with_reference({target, small}, cv::Mat(), kLinear, {0, 0, 1}, kUnitPixels),
+               std::invalid_argument);
+  const cv::Mat eight_bit(6, 8, CV_8UC1, cv::Scalar(100));
+  EXPECT_THROW(
+      correct_with_reference({target, eight_bit}, cv::Mat(), kLinear, {0, 0, 1}, kUnitPixels),
+      std::invalid_argument);
 }
 
 }  // namespace

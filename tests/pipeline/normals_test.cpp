@@ -33,9 +33,10 @@ Captured capture(cv::Size size) {
   c.scene = testing::bump_scene(size, c.h);
   const AnalyticScene white = testing::flat_white_scene(size);
   for (const auto& lamp : c.lamps) {
-    c.corrected.push_back(correct_with_reference(testing::render(c.scene, lamp, c.h),
-                                                 testing::render(white, lamp, c.h), cv::Mat(), lamp,
-                                                 c.h));
+    const cv::Mat target_image = testing::render(c.scene, lamp, c.h);
+    const cv::Mat white_image = testing::render(white, lamp, c.h);
+    c.corrected.push_back(
+        correct_with_reference({target_image, white_image}, cv::Mat(), {}, lamp, c.h));
   }
   return c;
 }
@@ -58,8 +59,8 @@ TEST(PhotometricStereo, WhiteReferenceAsTargetGivesZEverywhere) {
   const AnalyticScene flat_white = testing::flat_white_scene(size);
   std::vector<CorrectedImage> corrected;
   for (const auto& lamp : standard_lamps()) {
-    const LinearImage white = testing::render(flat_white, lamp, h);
-    corrected.push_back(correct_with_reference(white, white, cv::Mat(), lamp, h));
+    const cv::Mat white = testing::render(flat_white, lamp, h);
+    corrected.push_back(correct_with_reference({white, white}, cv::Mat(), {}, lamp, h));
   }
   const NormalMaps maps = estimate_normals(corrected, standard_lamps(), h);
   EXPECT_LT(max_angle_error(maps, flat_white), 0.01);
@@ -124,6 +125,42 @@ TEST(PhotometricStereo, ClippedPixelsAreNotUsed) {
   EXPECT_EQ(maps.lamp_bits.at<uchar>(15, 20) & 0b10, 0);
   EXPECT_LT(angle_deg(maps.normals.at<cv::Vec3f>(15, 20), c.scene.normals.at<cv::Vec3f>(15, 20)),
             0.05);
+}
+
+// The same lamps seen as one direction per image (the direction from the
+// image centre): what a directional-light model would assume.
+std::vector<cv::Vec3d> as_directional(const std::vector<cv::Vec3d>& lamps) {
+  std::vector<cv::Vec3d> far;
+  for (const auto& lamp : lamps)
+    far.push_back(lamp / cv::norm(lamp) * 1e9);
+  return far;
+}
+
+double error_at(const NormalMaps& maps, const AnalyticScene& scene, int row, int col) {
+  return angle_deg(maps.normals.at<cv::Vec3f>(row, col), scene.normals.at<cv::Vec3f>(row, col));
+}
+
+TEST(PhotometricStereo, PerPixelLampDirectionsBeatOneDirectionPerImage) {
+  // 0.5 mm per pixel: the image spans 80 x 60 mm, so its corners see the
+  // lamps (about 700 mm away) from directions several degrees apart.
+  const cv::Size size(160, 120);
+  Captured c{{}, standard_lamps(), test_homography(size, 0.5), {}};
+  c.scene = testing::bump_scene(size, c.h);
+  const AnalyticScene white = testing::flat_white_scene(size);
+  for (const auto& lamp : c.lamps) {
+    const cv::Mat target_image = testing::render(c.scene, lamp, c.h);
+    const cv::Mat white_image = testing::render(white, lamp, c.h);
+    c.corrected.push_back(
+        correct_with_reference({target_image, white_image}, cv::Mat(), {}, lamp, c.h));
+  }
+  const NormalMaps per_pixel = estimate_normals(c.corrected, c.lamps, c.h);
+  const NormalMaps directional = estimate_normals(c.corrected, as_directional(c.lamps), c.h);
+  const double corner_per_pixel = error_at(per_pixel, c.scene, 0, 0);
+  const double corner_directional = error_at(directional, c.scene, 0, 0);
+  EXPECT_LT(corner_per_pixel, 0.05);
+  EXPECT_GT(corner_directional, 1.0);  // 2.86 degrees when written
+  RecordProperty("corner_error_directional_deg", std::to_string(corner_directional));
+  EXPECT_LT(error_at(directional, c.scene, 60, 80), 0.05);  // the centre agrees
 }
 
 }  // namespace

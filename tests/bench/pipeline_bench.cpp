@@ -1,0 +1,91 @@
+// Pipeline benchmarks, steps 1-4 of DESIGN.md (geometry, linearisation and
+// reference correction, normals) on in-memory sessions at 2, 12 and 24 MP.
+// Run: build/default/tests/bench/pipeline_bench --benchmark_min_time=1
+// Figures and their reading: docs/performance.md.
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "analytic_bench.hpp"
+#include "horizon/pipeline/runner.hpp"
+
+namespace {
+
+using namespace horizon::pipeline;
+
+// 4:3 frames of about 2, 12 and 24 megapixels; the field of view stays 160 mm.
+cv::Size frame_size(int64_t megapixels) {
+  if (megapixels == 2)
+    return {1632, 1224};
+  if (megapixels == 12)
+    return {4000, 3000};
+  return {5664, 4248};
+}
+
+const Session& session_at(int64_t megapixels) {
+  static std::map<int64_t, std::unique_ptr<Session>> cache;
+  auto& slot = cache[megapixels];
+  if (!slot) {
+    const cv::Size size = frame_size(megapixels);
+    slot = std::make_unique<Session>(testing::bump_session(size, 160.0 / size.width, true));
+  }
+  return *slot;
+}
+
+void set_pixels(benchmark::State& state, const Session& session) {
+  const auto pixels = static_cast<int64_t>(session.images.target.begin()->second.total());
+  state.SetItemsProcessed(state.iterations() * pixels);
+  state.counters["MP"] = static_cast<double>(pixels) / 1e6;
+}
+
+void BM_Geometry(benchmark::State& state) {
+  const Session& session = session_at(state.range(0));
+  const auto& board = *session.manifest.geometry.checkerboard;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(fit_checkerboard(
+        session.images.checkerboard, {board.inner_cols, board.inner_rows, board.square_mm}));
+  }
+  set_pixels(state, session);
+}
+
+void BM_LineariseAndCorrectOneLamp(benchmark::State& state) {
+  const Session& session = session_at(state.range(0));
+  const PlaneGeometry geometry = explicit_geometry(testing::test_homography(
+      session.images.checkerboard.size(), 160.0 / session.images.checkerboard.cols));
+  const cv::Vec3d lamp = session.manifest.lamps.front().position_mm;
+  for (auto _ : state) {
+    const LampImages images{session.images.target.at("N"), session.images.white.at("N")};
+    benchmark::DoNotOptimize(correct_with_reference(images, cv::Mat(), session.manifest.camera,
+                                                    lamp, geometry.px_to_mm));
+  }
+  set_pixels(state, session);
+}
+
+void BM_Normals(benchmark::State& state) {
+  const Session& session = session_at(state.range(0));
+  PipelineResult result = run_pipeline(session);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        estimate_normals(result.corrected, result.lamp_positions_mm, result.geometry.px_to_mm));
+  }
+  set_pixels(state, session);
+}
+
+void BM_Steps1To4(benchmark::State& state) {
+  const Session& session = session_at(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(run_pipeline(session));
+  set_pixels(state, session);
+}
+
+#define HORIZON_SIZES Arg(2)->Arg(12)->Arg(24)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK(BM_Geometry)->HORIZON_SIZES;
+BENCHMARK(BM_LineariseAndCorrectOneLamp)->HORIZON_SIZES;
+BENCHMARK(BM_Normals)->HORIZON_SIZES;
+BENCHMARK(BM_Steps1To4)->HORIZON_SIZES;
+
+}  // namespace
+
+BENCHMARK_MAIN();

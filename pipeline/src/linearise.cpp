@@ -46,18 +46,20 @@ double response_to_linear(double stored, const CameraResponse& response) {
 }
 
 // The stored values are integers, so the response is evaluated once per code
-// rather than once per pixel.
+// rather than once per pixel. The black level is a pedestal the sensor adds
+// to the linear signal before the response is applied, so it is removed after
+// the response is undone; values a little below it (read noise) stay negative
+// so that averages over dark pixels are not biased.
 std::vector<float> linearisation_lut(int depth, const SessionCamera& camera) {
   if (camera.black_level < 0.0 || camera.black_level >= 1.0) {
     throw std::invalid_argument("black level must be in [0, 1)");
   }
   const double scale = full_scale(depth);
-  const double black = camera.black_level;
   std::vector<float> lut(static_cast<size_t>(scale) + 1);
   for (size_t code = 0; code < lut.size(); ++code) {
     const double stored = static_cast<double>(code) / scale;
-    const double above_black = std::max(stored - black, 0.0) / (1.0 - black);
-    lut[code] = static_cast<float>(response_to_linear(above_black, camera.response));
+    lut[code] =
+        static_cast<float>(response_to_linear(stored, camera.response) - camera.black_level);
   }
   return lut;
 }

@@ -38,14 +38,23 @@ TEST(Linearise, GammaIsUndone) {
   EXPECT_NEAR(response_to_linear(0.5, {Response::Gamma, 2.2}), std::pow(0.5, 2.2), 1e-12);
 }
 
-TEST(Linearise, BlackLevelIsRemovedBeforeTheResponse) {
-  // A black level of 4096 codes: 4096 is black, full scale stays full scale.
-  const cv::Mat stored = (cv::Mat_<ushort>(1, 4) << 0, 4096, 34816, 65535);
+TEST(Linearise, BlackLevelIsAPedestalInLinearUnits) {
+  // Linear response, a pedestal of 4096 codes: 4096 is black, values below it
+  // (read noise) stay negative so dark averages are unbiased.
+  const cv::Mat stored = (cv::Mat_<ushort>(1, 4) << 0, 4096, 36864, 65535);
   const LinearImage linear = linearise(stored, camera(Response::Linear, 1.0, 4096.0 / 65535.0));
-  EXPECT_FLOAT_EQ(linear.value.at<float>(0, 0), 0.0f);
+  EXPECT_NEAR(linear.value.at<float>(0, 0), -4096.0 / 65535.0, 1e-6);
   EXPECT_NEAR(linear.value.at<float>(0, 1), 0.0, 1e-6);
   EXPECT_NEAR(linear.value.at<float>(0, 2), 0.5, 1e-4);
-  EXPECT_NEAR(linear.value.at<float>(0, 3), 1.0, 1e-6);
+}
+
+TEST(Linearise, BlackLevelIsRemovedAfterTheResponseIsUndone) {
+  // sRGB output of linear 0.2 + a 0.05 pedestal decodes back to 0.2.
+  const double encoded = 1.055 * std::pow(0.25, 1.0 / 2.4) - 0.055;
+  const cv::Mat stored =
+      (cv::Mat_<ushort>(1, 1) << static_cast<ushort>(std::round(encoded * 65535)));
+  const LinearImage linear = linearise(stored, camera(Response::Srgb, 1.0, 0.05));
+  EXPECT_NEAR(linear.value.at<float>(0, 0), 0.2, 1e-4);
 }
 
 TEST(Linearise, MarksClippedValuesAsSaturated) {

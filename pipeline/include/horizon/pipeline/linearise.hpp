@@ -20,8 +20,8 @@ struct LinearisationParams {
 double response_to_linear(double stored, const CameraResponse& response);
 
 // Linear value (1.0 = full scale) of every stored code of an 8- or 16-bit image
-// (CV_8U or CV_16U depth). The black level is an offset in stored units, as a
-// fraction of full scale, removed before the response is undone.
+// (CV_8U or CV_16U depth): the response undone, then the black level (a
+// pedestal in linear units, as a fraction of full scale) subtracted.
 std::vector<float> linearisation_lut(int depth, const SessionCamera& camera);
 
 // The lowest stored code taken as clipped.

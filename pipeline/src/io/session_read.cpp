@@ -1,0 +1,125 @@
+// Reading a session folder: the manifest, then every image it names.
+
+#include <fstream>
+#include <sstream>
+
+#include "horizon/pipeline/io/directions.hpp"
+#include "horizon/pipeline/io/session.hpp"
+#include "image_files.hpp"
+#include "session_manifest.hpp"
+
+namespace horizon::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using io_detail::ImageFileSpec;
+using io_detail::PixelFormat;
+
+struct LoadedSession {
+  Session session;
+  std::vector<FormatProblem> problems;
+};
+
+std::optional<std::string> read_manifest_text(const fs::path& folder,
+                                              std::vector<FormatProblem>& problems) {
+  const fs::path file = folder / kSessionManifestFile;
+  std::error_code error;
+  if (!fs::is_regular_file(file, error)) {
+    const std::string where = fs::is_directory(folder, error)
+                                  ? "no session.json in " + folder.string()
+                                  : folder.string() + " is not a folder";
+    problems.push_back({kSessionManifestFile, "missing: " + where});
+    return std::nullopt;
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) {
+    problems.push_back({kSessionManifestFile, "cannot be read"});
+    return std::nullopt;
+  }
+  return text.str();
+}
+
+// Reads every image of a session and checks they share one size, naming the
+// first image read as the reference in messages.
+class ImageLoader {
+ public:
+  ImageLoader(const fs::path& folder, std::vector<FormatProblem>& problems)
+      : folder_(folder), problems_(problems) {}
+
+  cv::Mat load(const ImageRef& ref) {
+    // An unusable checksum was already reported with the manifest; do not report a mismatch too.
+    const auto sha256 = ref.sha256.empty() ? std::nullopt : std::optional<std::string>(ref.sha256);
+    const ImageFileSpec spec{ref.file, sha256, kSessionManifestFile, PixelFormat::Grey8or16};
+    auto image = io_detail::read_image_file(folder_, spec, problems_);
+    if (!image)
+      return {};
+    if (reference_file_.empty()) {
+      reference_file_ = ref.file;
+      reference_size_ = image->size();
+    } else if (image->size() != reference_size_) {
+      problems_.push_back({ref.file, "the image is " + io_detail::size_text(image->size()) +
+                                         ", but " + reference_file_ + " is " +
+                                         io_detail::size_text(reference_size_) +
+                                         " (all images of a session must be the same size)"});
+    }
+    return *image;
+  }
+
+ private:
+  const fs::path& folder_;
+  std::vector<FormatProblem>& problems_;
+  std::string reference_file_;
+  cv::Size reference_size_;
+};
+
+void load_lamp_images(ImageLoader& loader, const std::map<std::string, ImageRef>& refs,
+                      std::map<std::string, cv::Mat>& images) {
+  for (const auto& direction : kStandardDirections) {
+    const auto ref = refs.find(direction.name);
+    if (ref == refs.end())
+      continue;
+    cv::Mat image = loader.load(ref->second);
+    if (!image.empty())
+      images[direction.name] = image;
+  }
+}
+
+void load_images(const SessionManifest& manifest, const fs::path& folder, SessionImages& images,
+                 std::vector<FormatProblem>& problems) {
+  ImageLoader loader(folder, problems);
+  load_lamp_images(loader, manifest.white, images.white);
+  load_lamp_images(loader, manifest.target, images.target);
+  if (manifest.dark)
+    images.dark = loader.load(*manifest.dark);
+  if (const auto& board = manifest.geometry.checkerboard; board && !board->image.empty())
+    images.checkerboard = loader.load({board->image, board->sha256});
+}
+
+LoadedSession load_session(const fs::path& folder) {
+  LoadedSession loaded;
+  loaded.session.folder = folder;
+  const auto text = read_manifest_text(folder, loaded.problems);
+  if (!text)
+    return loaded;
+  // A manifest that cannot be parsed names no images, so this reads what it can.
+  loaded.session.manifest = io_detail::manifest_from_text(*text, loaded.problems);
+  load_images(loaded.session.manifest, folder, loaded.session.images, loaded.problems);
+  return loaded;
+}
+
+}  // namespace
+
+std::vector<FormatProblem> check_session(const fs::path& folder) {
+  return load_session(folder).problems;
+}
+
+Session read_session(const fs::path& folder, ReadSessionOptions options) {
+  LoadedSession loaded = load_session(folder);
+  if (io_detail::has_blocking_problem(loaded.problems, options.allow_incomplete))
+    throw FormatError(loaded.problems);
+  return std::move(loaded.session);
+}
+
+}  // namespace horizon::pipeline

@@ -14,4 +14,7 @@ inline constexpr int kExitBadConfig = 2;  // the rig config or the command line 
 // when it is selected; main() calls it after parsing.
 using Action = std::function<int()>;
 
+// `horizon inspect FOLDER [--json]`: check and summarise a session or maps folder.
+void add_inspect_command(CLI::App& app, Action& run);
+
 }  // namespace horizon::cli

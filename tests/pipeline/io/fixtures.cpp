@@ -91,14 +91,15 @@ Maps tiny_maps() {
   maps.width = kTinySize.width;
   maps.height = kTinySize.height;
   maps.homography_px_to_mm = cv::Matx33d(0.5, 0, -4, 0, -0.5, 3, 0, 0, 1);
+  cv::RNG rng(2001);  // its own generator, so the maps do not depend on other tests
   for (const auto& direction : kStandardDirections) {
     cv::Mat elevation(kTinySize, CV_32FC1);
-    cv::randu(elevation, 0.0f, 90.0f);
+    rng.fill(elevation, cv::RNG::UNIFORM, 0.0, 90.0);
     maps.directions.push_back({direction.name, direction.azimuth_deg, elevation, "", {}});
   }
   maps.normals = cv::Mat(kTinySize, CV_32FC3, cv::Scalar(0.6f, -0.48f, 0.64f));
   maps.albedo = cv::Mat(kTinySize, CV_32FC1);
-  cv::randu(maps.albedo, 0.0f, 1.9f);
+  rng.fill(maps.albedo, cv::RNG::UNIFORM, 0.0, 1.9);
   maps.session_id = "2026-12-14T103107-tiny";
   maps.session_sha256 = sha256_hex(std::string_view("session.json"));
   maps.pipeline_version = "0.1.0";

@@ -114,11 +114,7 @@ json summary_json(const Session& session, const std::vector<FormatProblem>& inco
           {"created", manifest.created},
           {"image", {{"width", size.width}, {"height", size.height}, {"bit_depths", depths}}},
           {"lamps", lamps_json(manifest)},
-          {"camera",
-           {{"response", response_text(manifest.camera.response)},
-            {"black_level", manifest.camera.black_level},
-            {"exposure_us", manifest.camera.exposure_us},
-            {"gain", manifest.camera.gain}}},
+          {"camera", pipeline::session_manifest_to_json(manifest)["camera"]},
           {"geometry", geometry_json(manifest.geometry)},
           {"dark_frame", manifest.dark.has_value()},
           {"problems", problems_json(incomplete)}};

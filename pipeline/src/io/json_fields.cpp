@@ -10,15 +10,11 @@
 namespace horizon::pipeline::io_detail {
 
 JsonFields::JsonFields(std::string file, std::vector<FormatProblem>& problems)
-    : file_(std::move(file)), problems_(problems), first_problem_(problems.size()) {}
+    : file_(std::move(file)), problems_(problems) {}
 
 void JsonFields::problem(const std::string& path, const std::string& message,
                          FormatProblem::Kind kind) {
   problems_.push_back({file_, path.empty() ? message : path + ": " + message, kind});
-}
-
-bool JsonFields::has_problems() const {
-  return problems_.size() > first_problem_;
 }
 
 std::optional<Node> JsonFields::member(const Node& parent, const std::string& key, Need need) {
@@ -257,6 +253,16 @@ json homography_to_json(const cv::Matx33d& homography) {
   for (int row = 0; row < 3; ++row)
     rows.push_back({homography(row, 0), homography(row, 1), homography(row, 2)});
   return rows;
+}
+
+std::string manifest_text(const json& document, const std::string& file,
+                          std::vector<FormatProblem>& problems) {
+  try {
+    return document.dump(2) + "\n";
+  } catch (const json::type_error& error) {
+    problems.push_back({file, std::string("cannot be written: ") + error.what()});
+    return "";
+  }
 }
 
 }  // namespace horizon::pipeline::io_detail

@@ -32,7 +32,6 @@ class JsonFields {
 
   void problem(const std::string& path, const std::string& message,
                FormatProblem::Kind kind = FormatProblem::Kind::Malformed);
-  bool has_problems() const;
 
   std::optional<Node> member(const Node& parent, const std::string& key, Need need);
   std::optional<Node> object(const Node& parent, const std::string& key, Need need);
@@ -52,7 +51,6 @@ class JsonFields {
  private:
   std::string file_;
   std::vector<FormatProblem>& problems_;
-  std::size_t first_problem_;
 };
 
 std::string member_path(const std::string& parent, const std::string& key);
@@ -73,5 +71,11 @@ json unknown_keys(const json& document, const json& modelled);
 void merge_unknown_keys(json& modelled, const json& extra);
 
 json homography_to_json(const cv::Matx33d& homography);
+
+// The text a writer puts in `file`: indented, keys sorted, so equal data gives
+// equal bytes. Strings that are not UTF-8 cannot be written; that is recorded
+// as a problem and the text is empty.
+std::string manifest_text(const json& document, const std::string& file,
+                          std::vector<FormatProblem>& problems);
 
 }  // namespace horizon::pipeline::io_detail

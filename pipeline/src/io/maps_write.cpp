@@ -4,6 +4,7 @@
 #include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/maps.hpp"
 #include "image_files.hpp"
+#include "json_fields.hpp"
 #include "maps_encoding.hpp"
 #include "maps_manifest.hpp"
 
@@ -70,9 +71,11 @@ std::vector<EncodedImage> encode_maps(const Maps& maps, std::vector<FormatProble
 
 void write_maps(const fs::path& folder, const Maps& maps) {
   std::vector<FormatProblem> problems;
-  const std::string text = io_detail::maps_to_json(maps).dump(2) + "\n";
+  const std::string text =
+      io_detail::manifest_text(io_detail::maps_to_json(maps), kMapsManifestFile, problems);
   // The reader's own rules, on the exact text to be written.
-  io_detail::maps_from_text(text, problems);
+  if (!text.empty())
+    io_detail::maps_from_text(text, problems);
   std::vector<FormatProblem> image_problems;
   const auto encoded =
       problems.empty() ? encode_maps(maps, image_problems) : std::vector<EncodedImage>{};

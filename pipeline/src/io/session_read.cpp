@@ -1,5 +1,6 @@
 // Reading a session folder: the manifest, then every image it names.
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -41,8 +42,7 @@ std::optional<std::string> read_manifest_text(const fs::path& folder,
   return text.str();
 }
 
-// Reads every image of a session and checks they share one size, naming the
-// first image read as the reference in messages.
+// Reads every image of a session, then checks they share one size.
 class ImageLoader {
  public:
   ImageLoader(const fs::path& folder, std::vector<FormatProblem>& problems)
@@ -55,23 +55,45 @@ class ImageLoader {
     auto image = io_detail::read_image_file(folder_, spec, problems_);
     if (!image)
       return {};
-    if (reference_file_.empty()) {
-      reference_file_ = ref.file;
-      reference_size_ = image->size();
-    } else if (image->size() != reference_size_) {
-      problems_.push_back({ref.file, "the image is " + io_detail::size_text(image->size()) +
-                                         ", but " + reference_file_ + " is " +
-                                         io_detail::size_text(reference_size_) +
-                                         " (all images of a session must be the same size)"});
-    }
+    sizes_.push_back({ref.file, image->size()});
     return *image;
   }
 
+  // Names every image whose size differs from the most common one, so a
+  // single odd image is blamed rather than all the others.
+  void check_sizes() const {
+    if (sizes_.empty())
+      return;
+    const auto& common = most_common_size();
+    for (const auto& [file, size] : sizes_) {
+      if (size != common.second)
+        problems_.push_back({file, "the image is " + io_detail::size_text(size) + ", but " +
+                                       common.first + " is " + io_detail::size_text(common.second) +
+                                       " (all images of a session must be the same size)"});
+    }
+  }
+
  private:
+  using FileSize = std::pair<std::string, cv::Size>;
+
+  const FileSize& most_common_size() const {
+    const FileSize* best = &sizes_.front();
+    std::ptrdiff_t best_count = 0;
+    for (const auto& entry : sizes_) {
+      const auto count = std::count_if(sizes_.begin(), sizes_.end(), [&](const FileSize& other) {
+        return other.second == entry.second;
+      });
+      if (count > best_count) {
+        best = &entry;
+        best_count = count;
+      }
+    }
+    return *best;
+  }
+
   const fs::path& folder_;
   std::vector<FormatProblem>& problems_;
-  std::string reference_file_;
-  cv::Size reference_size_;
+  std::vector<FileSize> sizes_;
 };
 
 void load_lamp_images(ImageLoader& loader, const std::map<std::string, ImageRef>& refs,
@@ -95,6 +117,7 @@ void load_images(const SessionManifest& manifest, const fs::path& folder, Sessio
     images.dark = loader.load(*manifest.dark);
   if (const auto& board = manifest.geometry.checkerboard; board && !board->image.empty())
     images.checkerboard = loader.load({board->image, board->sha256});
+  loader.check_sizes();
 }
 
 LoadedSession load_session(const fs::path& folder) {

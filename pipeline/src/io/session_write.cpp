@@ -7,6 +7,7 @@
 #include "horizon/pipeline/io/session.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 #include "image_files.hpp"
+#include "json_fields.hpp"
 #include "session_manifest.hpp"
 
 namespace horizon::pipeline {
@@ -125,9 +126,12 @@ std::optional<std::string> SessionEncoder::encode_one(const std::string& key,
 
 // What session.json will hold, checked by the reader's own rules on the exact
 // text that will be written (so NaN, which JSON cannot hold, is caught too).
-std::string manifest_text(const SessionManifest& manifest, std::vector<FormatProblem>& problems) {
-  const std::string text = session_manifest_to_json(manifest).dump(2) + "\n";
-  io_detail::manifest_from_text(text, problems);
+std::string checked_manifest_text(const SessionManifest& manifest,
+                                  std::vector<FormatProblem>& problems) {
+  const std::string text =
+      io_detail::manifest_text(session_manifest_to_json(manifest), kSessionManifestFile, problems);
+  if (!text.empty())
+    io_detail::manifest_from_text(text, problems);
   return text;
 }
 
@@ -149,7 +153,7 @@ ImageRef write_session_image(const fs::path& folder, const std::string& file,
 
 void write_session_manifest(const fs::path& folder, const SessionManifest& manifest) {
   std::vector<FormatProblem> problems;
-  const std::string text = manifest_text(manifest, problems);
+  const std::string text = checked_manifest_text(manifest, problems);
   if (io_detail::has_blocking_problem(problems, true))
     throw FormatError(problems);
   write_file_atomically(folder / kSessionManifestFile, text);
@@ -160,7 +164,7 @@ SessionManifest write_session(const fs::path& folder, SessionManifest manifest,
   SessionEncoder encoder(manifest);
   encoder.encode(images);
   std::vector<FormatProblem>& problems = encoder.problems();
-  const std::string text = manifest_text(manifest, problems);
+  const std::string text = checked_manifest_text(manifest, problems);
   if (io_detail::has_blocking_problem(problems, true))
     throw FormatError(problems);
   fs::create_directories(folder);

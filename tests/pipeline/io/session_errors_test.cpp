@@ -80,6 +80,14 @@ TEST_F(SessionErrors, WrongSizeNamesBothSizes) {
                                            "is 16x12 px")));
 }
 
+TEST_F(SessionErrors, TheOddImageOutIsBlamedNotTheOthers) {
+  replace_session_image(folder.path(), "/images/white/N",
+                        png_of(cv::Mat(cv::Size(8, 6), CV_16UC1, cv::Scalar(100))));
+  EXPECT_THAT(problems(), ElementsAre(problem("white/N.png",
+                                              "the image is 8x6 px, but "
+                                              "white/NE.png is 16x12 px")));
+}
+
 TEST_F(SessionErrors, ColourImage) {
   replace_session_image(folder.path(), "/images/target/S",
                         png_of(cv::Mat(kTinySize, CV_8UC3, cv::Scalar(1, 2, 3))));

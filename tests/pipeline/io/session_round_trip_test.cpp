@@ -182,6 +182,19 @@ TEST(SessionWrite, RefusesAManifestEntryWithoutItsImage) {
   EXPECT_TRUE(list_files(folder.path()).empty());
 }
 
+TEST(SessionWrite, RefusesTextThatIsNotUtf8) {
+  TempFolder folder;
+  SessionManifest manifest = tiny_manifest();
+  manifest.id = "bad \xff id";
+  try {
+    write_session(folder.path(), manifest, tiny_images());
+    FAIL() << "wrote a manifest that is not UTF-8";
+  } catch (const FormatError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("session.json: cannot be written: "));
+  }
+  EXPECT_TRUE(list_files(folder.path()).empty());
+}
+
 TEST(SessionWrite, AnUnfinishedSessionMayLackTargets) {
   TempFolder folder;
   SessionManifest manifest = tiny_manifest();

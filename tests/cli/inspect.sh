@@ -67,6 +67,16 @@ expect_line 'session.json: images.white.E.file: "../x.png" points outside the fo
 run 1 inspect --json "$work/session"
 expect_line '"sound": false'
 
+echo "an interrupted session lacking a target is summarised, with what is missing"
+cp -r "$source_dir/tests/data/sessions/tiny" "$work/interrupted"
+# Drop the SW entry (4 lines) from the "target" block of session.json.
+sed -i -e 's/"state": "complete"/"state": "interrupted"/' \
+  -e '/"target": {/,/^    }/{/"SW": {/,/}/d}' "$work/interrupted/session.json"
+run 1 inspect "$work/interrupted"
+expect_line "sound session folder, but incomplete: it cannot be processed yet"
+expect_line "state     interrupted"
+expect_line "missing   images.target: no image for lamp SW (not captured yet: the session is interrupted)"
+
 echo "a missing folder is an error"
 run 1 inspect "$work/no-such-folder"
 expect_line "session.json: missing: $work/no-such-folder is not a folder"

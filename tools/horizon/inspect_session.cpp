@@ -163,7 +163,8 @@ void print_summary(std::ostream& out, const Session& session,
                    const std::vector<FormatProblem>& incomplete) {
   const auto& manifest = session.manifest;
   const auto& camera = manifest.camera;
-  out << session.folder.string() << ": sound session folder\n";
+  out << session.folder.string() << ": sound session folder"
+      << (incomplete.empty() ? "" : ", but incomplete: it cannot be processed yet") << "\n";
   print_field(out, "id", manifest.id);
   print_field(out, "state", manifest.state);
   print_field(out, "created", manifest.created);

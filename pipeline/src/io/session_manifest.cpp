@@ -11,6 +11,11 @@ namespace {
 
 const std::set<std::string> kStates{"capturing", "interrupted", "complete", "failed"};
 
+// Checked as a double first so that a huge integer cannot wrap around into range.
+bool is_corner_count(const json& value) {
+  return value.is_number_integer() && value.get<double>() >= 2 && value.get<double>() <= 10000;
+}
+
 // Fills a SessionManifest from a parsed session.json, one block at a time.
 class ManifestParser {
  public:
@@ -197,13 +202,12 @@ void ManifestParser::parse_checkerboard(const Node& geometry) {
   checkerboard.square_mm = fields_.positive(*board, "square_mm", Need::Required).value_or(0);
   if (auto corners = fields_.array(*board, "inner_corners", Need::Required)) {
     const json& value = *corners->value;
-    if (value.size() == 2 && value[0].is_number_integer() && value[1].is_number_integer() &&
-        value[0].get<int>() >= 2 && value[1].get<int>() >= 2) {
+    if (value.size() == 2 && is_corner_count(value[0]) && is_corner_count(value[1])) {
       checkerboard.inner_cols = value[0].get<int>();
       checkerboard.inner_rows = value[1].get<int>();
     } else {
       fields_.problem(corners->path,
-                      "expected [cols, rows], two integers of at least 2, got " + value.dump());
+                      "expected [cols, rows], two integers from 2 to 10000, got " + value.dump());
     }
   }
   manifest_.geometry.checkerboard = checkerboard;

@@ -18,7 +18,7 @@ namespace {
 
 using testing::AnalyticScene;
 using testing::angle_deg;
-using testing::standard_lamps;
+using testing::lamp_positions;
 using testing::test_homography;
 
 struct Captured {
@@ -29,7 +29,7 @@ struct Captured {
 };
 
 Captured capture(cv::Size size) {
-  Captured c{{}, standard_lamps(), test_homography(size), {}};
+  Captured c{{}, lamp_positions(), test_homography(size), {}};
   c.scene = testing::bump_scene(size, c.h);
   const AnalyticScene white = testing::flat_white_scene(size);
   for (const auto& lamp : c.lamps) {
@@ -58,11 +58,11 @@ TEST(PhotometricStereo, WhiteReferenceAsTargetGivesZEverywhere) {
   const cv::Matx33d h = test_homography(size);
   const AnalyticScene flat_white = testing::flat_white_scene(size);
   std::vector<CorrectedImage> corrected;
-  for (const auto& lamp : standard_lamps()) {
+  for (const auto& lamp : lamp_positions()) {
     const cv::Mat white = testing::render(flat_white, lamp, h);
     corrected.push_back(correct_with_reference({white, white}, cv::Mat(), {}, lamp, h));
   }
-  const NormalMaps maps = estimate_normals(corrected, standard_lamps(), h);
+  const NormalMaps maps = estimate_normals(corrected, lamp_positions(), h);
   EXPECT_LT(max_angle_error(maps, flat_white), 0.01);
   double min_albedo = 0.0, max_albedo = 0.0;
   cv::minMaxLoc(maps.albedo, &min_albedo, &max_albedo);
@@ -144,7 +144,7 @@ TEST(PhotometricStereo, PerPixelLampDirectionsBeatOneDirectionPerImage) {
   // 0.5 mm per pixel: the image spans 80 x 60 mm, so its corners see the
   // lamps (about 700 mm away) from directions several degrees apart.
   const cv::Size size(160, 120);
-  Captured c{{}, standard_lamps(), test_homography(size, 0.5), {}};
+  Captured c{{}, lamp_positions(), test_homography(size, 0.5), {}};
   c.scene = testing::bump_scene(size, c.h);
   const AnalyticScene white = testing::flat_white_scene(size);
   for (const auto& lamp : c.lamps) {

@@ -69,14 +69,14 @@ TEST(Runner, MissingGeometryIsAClearError) {
 TEST(Runner, MissingCheckerboardImageIsAClearError) {
   Session session = testing::bump_session({40, 30});
   session.manifest.geometry = {};
-  session.manifest.geometry.checkerboard = CheckerboardGeometry{"checkerboard.png", 9, 6, 5.0};
+  session.manifest.geometry.checkerboard = CheckerboardGeometry{"checkerboard.png", 9, 6, 5.0, ""};
   expect_error(session, "no checkerboard image (checkerboard.png)");
 }
 
 TEST(Runner, BoardNotFoundIsAClearError) {
   Session session = testing::bump_session({40, 30});
   session.manifest.geometry = {};
-  session.manifest.geometry.checkerboard = CheckerboardGeometry{"checkerboard.png", 9, 6, 5.0};
+  session.manifest.geometry.checkerboard = CheckerboardGeometry{"checkerboard.png", 9, 6, 5.0, ""};
   session.images.checkerboard = cv::Mat(30, 40, CV_16UC1, cv::Scalar(1000));
   expect_error(session, "geometry: checkerboard with 9x6 inner corners not found");
 }

@@ -29,7 +29,7 @@ float printed_albedo(const cv::Point2d& p) {
 
 }  // namespace
 
-std::vector<cv::Vec3d> standard_lamps() {
+std::vector<cv::Vec3d> lamp_positions() {
   std::vector<cv::Vec3d> lamps;
   for (int k = 0; k < 8; ++k) {
     const double azimuth = k * kPi / 4.0;  // compass: N = +y, E = +x
@@ -111,14 +111,15 @@ Session bump_session(cv::Size size, double mm_per_px, bool with_checkerboard) {
   const cv::Matx33d h = test_homography(size, mm_per_px);
   session.manifest.id = "analytic-bump";
   if (with_checkerboard) {
-    session.manifest.geometry.checkerboard = CheckerboardGeometry{"checkerboard.png", 9, 6, 5.0};
+    session.manifest.geometry.checkerboard =
+        CheckerboardGeometry{"checkerboard.png", 9, 6, 5.0, ""};
     session.images.checkerboard = render_checkerboard(h, size, 9, 6, 5.0);
   } else {
     session.manifest.geometry.homography_px_to_mm = h;
   }
   const AnalyticScene scene = bump_scene(size, h);
   const AnalyticScene white = flat_white_scene(size);
-  const std::vector<cv::Vec3d> lamps = standard_lamps();
+  const std::vector<cv::Vec3d> lamps = lamp_positions();
   for (size_t k = 0; k < lamps.size(); ++k) {
     session.manifest.lamps.push_back({kNames[k], lamps[k]});
     // The white reference peaks near 0.5 of full scale, as an exposure would be set.

@@ -13,7 +13,7 @@
 
 namespace horizon::pipeline::testing {
 
-std::vector<cv::Vec3d> standard_lamps();
+std::vector<cv::Vec3d> lamp_positions();
 
 // Origin at the image centre, y up; 0.1 mm per pixel unless given.
 cv::Matx33d test_homography(cv::Size size, double mm_per_px = 0.1);

@@ -23,12 +23,4 @@ ConfigError::ConfigError(std::string source, std::vector<ConfigIssue> issues)
       source_(std::move(source)),
       issues_(std::move(issues)) {}
 
-const Lamp& RigConfig::lamp(const std::string& lamp_name) const {
-  for (const auto& candidate : lamps) {
-    if (candidate.name == lamp_name)
-      return candidate;
-  }
-  throw std::out_of_range("no lamp named '" + lamp_name + "' in rig config");
-}
-
 }  // namespace horizon::config

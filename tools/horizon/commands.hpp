@@ -14,4 +14,6 @@ inline constexpr int kExitBadConfig = 2;  // the rig config or the command line 
 // when it is selected; main() calls it after parsing.
 using Action = std::function<int()>;
 
+void add_check_config_command(CLI::App& app, Action& run);
+
 }  // namespace horizon::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
 
   Action run;
   // Subcommands register here.
+  add_check_config_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -17,12 +17,15 @@ namespace horizon::config {
 inline constexpr std::array<const char*, 8> kLampNames{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
 
 struct Lamp {
-  std::string name;                   // one of kLampNames
-  std::array<double, 3> position_mm;  // world frame (DESIGN.md), z > 0
-  int relay_channel = 0;              // 0-based channel of the relay bank
+  std::string name;                     // one of kLampNames
+  std::array<double, 3> position_mm{};  // world frame (DESIGN.md), z > 0
+  int relay_channel = 0;                // 0-based channel of the relay bank
 };
 
 // ---- relays -------------------------------------------------------------
+// The simulated bank has as many channels as there are lamps.
+inline constexpr int kSimRelayChannels = 8;
+
 struct SimRelays {
   // File standing in for the hardware's state (it outlives the daemon the way a
   // real relay board does). Empty: state kept in memory only.
@@ -37,12 +40,18 @@ struct GpioRelays {
 
 struct UsbHidRelays {
   std::string serial;  // the board's 5-byte serial; empty: the only board present
+  int channels = 8;    // relays on the board: 1, 2, 4 or 8
 };
 
 struct RelayConfig {
+  using Params = std::variant<SimRelays, GpioRelays, UsbHidRelays>;
   std::string backend;  // "sim" | "gpio" | "usb-hid"
-  std::variant<SimRelays, GpioRelays, UsbHidRelays> params;
+  Params params;
 };
+
+// Number of channels of the configured bank: 8 (sim), the number of GPIO lines,
+// or the USB board's relay count. Valid relay channels are 0 .. count-1.
+int relay_channel_count(const RelayConfig& relays);
 
 // ---- camera -------------------------------------------------------------
 enum class ResponseKind { Linear, Srgb, Gamma };
@@ -83,13 +92,14 @@ struct LibcameraCamera {
 };
 
 struct CameraConfig {
+  using Params = std::variant<SimCamera, V4l2Camera, LibcameraCamera>;
   std::string backend;  // "sim" | "v4l2" | "libcamera"
   double exposure_us = 20000.0;
   double gain = 1.0;
   int frames_to_average = 1;
   Response response;
   double black_level = 0.0;  // in the camera's output units, scaled to 0..1 of full scale
-  std::variant<SimCamera, V4l2Camera, LibcameraCamera> params;
+  Params params;
 };
 
 // ---- the rest -----------------------------------------------------------

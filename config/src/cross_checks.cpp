@@ -26,24 +26,29 @@ int frames_per_capture(const CameraConfig& camera) {
 
 }  // namespace
 
-void check_relay_channels(const std::vector<LampEntry>& lamps, const RelayConfig& relays,
-                          Issues& issues) {
-  const int count = relay_channel_count(relays);
+void check_distinct_channels(const std::vector<LampEntry>& lamps, Issues& issues) {
   std::map<int, const LampEntry*> owner_of;
   for (const auto& entry : lamps) {
     if (!entry.channel_valid)
       continue;
     const int channel = entry.lamp.relay_channel;
-    const std::string path = entry.path + ".relay_channel";
-    if (channel >= count) {
-      issues.add(path, "channel " + std::to_string(channel) + " is outside the relay bank (" +
-                           describe_bank(relays, count) + ")");
-      continue;
-    }
     const auto [found, inserted] = owner_of.emplace(channel, &entry);
     if (!inserted)
-      issues.add(path, "channel " + std::to_string(channel) + " is already used by lamp " +
-                           found->second->lamp.name + " (" + found->second->path + ")");
+      issues.add(entry.path + ".relay_channel",
+                 "channel " + std::to_string(channel) + " is already used by lamp " +
+                     found->second->lamp.name + " (" + found->second->path + ")");
+  }
+}
+
+void check_channels_in_bank(const std::vector<LampEntry>& lamps, const RelayConfig& relays,
+                            Issues& issues) {
+  const int count = relay_channel_count(relays);
+  for (const auto& entry : lamps) {
+    const int channel = entry.lamp.relay_channel;
+    if (entry.channel_valid && channel >= count)
+      issues.add(entry.path + ".relay_channel", "channel " + std::to_string(channel) +
+                                                    " is outside the relay bank (" +
+                                                    describe_bank(relays, count) + ")");
   }
 }
 

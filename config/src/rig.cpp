@@ -56,8 +56,9 @@ void check_across_sections(const Section<std::vector<LampEntry>>& lamps,
                            const Section<RelayConfig>& relays, const Section<CameraConfig>& camera,
                            const Section<Timing>& timing, const Section<OperatorInputConfig>& input,
                            Issues& issues) {
+  check_distinct_channels(lamps.value, issues);
   if (relays.clean)
-    check_relay_channels(lamps.value, relays.value, issues);
+    check_channels_in_bank(lamps.value, relays.value, issues);
   if (relays.clean && input.clean)
     check_gpio_line_conflicts(relays.value, input.value, issues);
   if (camera.clean && timing.clean)

@@ -28,8 +28,9 @@ ApiConfig read_api(const Json& value, const std::string& path, Issues& issues);
 OperatorInputConfig read_operator_input(const Json& value, const std::string& path, Issues& issues);
 
 // Cross-section checks; call each only with sections that read cleanly.
-void check_relay_channels(const std::vector<LampEntry>& lamps, const RelayConfig& relays,
-                          Issues& issues);
+void check_distinct_channels(const std::vector<LampEntry>& lamps, Issues& issues);
+void check_channels_in_bank(const std::vector<LampEntry>& lamps, const RelayConfig& relays,
+                            Issues& issues);
 void check_gpio_line_conflicts(const RelayConfig& relays, const OperatorInputConfig& input,
                                Issues& issues);
 void check_lamp_on_time(const CameraConfig& camera, const Timing& timing, Issues& issues);

@@ -45,33 +45,40 @@ bool contains(std::span<const std::string_view> names, std::string_view name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// Reports the blocks of backends other than the chosen one.
+void reject_other_blocks(ObjectReader& in, std::span<const std::string_view> with_blocks,
+                         const std::string& chosen) {
+  for (std::string_view other : with_blocks) {
+    if (other != chosen && in.has(other))
+      in.issues().add(in.path_of(other), "this block is for the " + std::string(other) +
+                                             " backend, but " + in.path_of("backend") + " is " +
+                                             in_quotes(chosen));
+  }
+}
+
+// With the backend unknown, which block is stale cannot be told: the blocks
+// are taken as known, so they do not also show up as unknown keys.
+BackendChoice ignore_blocks(ObjectReader& in, std::span<const std::string_view> with_blocks) {
+  for (std::string_view name : with_blocks)
+    in.child(name);
+  return {};
+}
+
 }  // namespace
 
 BackendChoice read_backend(ObjectReader& in, std::span<const std::string_view> backends,
                            std::span<const std::string_view> with_blocks,
                            std::string_view fallback) {
   BackendChoice choice;
-  const auto check = one_of(backends, "backend");
-  bool valid = false;
-  if (!fallback.empty() && !in.has("backend")) {
+  if (!fallback.empty() && !in.has("backend"))
     choice.name = fallback;
-    valid = true;
-  } else {
-    valid = in.required("backend", choice.name, check);
-  }
-  for (std::string_view other : with_blocks) {
-    if (!in.has(other) || other == choice.name || !valid)
-      continue;
-    in.issues().add(in.path_of(other), "this block is for the " + std::string(other) +
-                                           " backend, but " + in.path_of("backend") + " is " +
-                                           in_quotes(choice.name));
-  }
-  if (valid && contains(with_blocks, choice.name)) {
+  else if (!in.required("backend", choice.name, one_of(backends, "backend")))
+    return ignore_blocks(in, with_blocks);
+  reject_other_blocks(in, with_blocks, choice.name);
+  if (contains(with_blocks, choice.name)) {
     choice.block = in.child(choice.name);
     choice.block_path = in.path_of(choice.name);
   }
-  if (!valid)
-    choice.name.clear();
   return choice;
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -100,17 +101,26 @@ LampEntry read_lamp(const Json& value, const std::string& path, Issues& issues) 
   return entry;
 }
 
-void check_names(const std::vector<LampEntry>& lamps, const std::string& path, Issues& issues) {
-  std::map<std::string, std::string, std::less<>> first_path_of;
+void check_duplicate_names(const std::vector<LampEntry>& lamps, Issues& issues) {
+  std::map<std::string, std::string> first_path_of;
   for (const auto& entry : lamps) {
+    if (entry.lamp.name.empty())
+      continue;  // a name that did not read is reported already
     const auto [found, inserted] = first_path_of.emplace(entry.lamp.name, entry.path);
-    if (!inserted && !entry.lamp.name.empty())
+    if (!inserted)
       issues.add(entry.path + ".name", "duplicate lamp name " + in_quotes(entry.lamp.name) +
                                            " (also " + found->second + ")");
   }
+}
+
+void check_missing_names(const std::vector<LampEntry>& lamps, const std::string& path,
+                         Issues& issues) {
   std::vector<std::string_view> missing;
   for (std::string_view name : standard_names()) {
-    if (!first_path_of.contains(name))
+    const bool present = std::any_of(lamps.begin(), lamps.end(), [&](const LampEntry& entry) {
+      return entry.lamp.name == name;
+    });
+    if (!present)
       missing.push_back(name);
   }
   if (!missing.empty())
@@ -129,7 +139,8 @@ std::vector<LampEntry> read_lamps(const Json& value, const std::string& path, Is
   std::vector<LampEntry> lamps;
   for (std::size_t i = 0; i < value.size(); ++i)
     lamps.push_back(read_lamp(value[i], index_path(path, i), issues));
-  check_names(lamps, path, issues);
+  check_duplicate_names(lamps, issues);
+  check_missing_names(lamps, path, issues);
   return lamps;
 }
 

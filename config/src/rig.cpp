@@ -71,7 +71,10 @@ RigConfig read_rig(const Json& root, Issues& issues) {
   RigConfig rig;
   ObjectReader in(root, "", issues);
   std::string format;
-  in.required("format", format, check_format);
+  // Another format (a session file given by mistake, a newer rig schema) would
+  // bury the one useful message under a list of meaningless ones.
+  if (!in.required("format", format, check_format) && in.has("format"))
+    return rig;
   in.required("name", rig.name, non_empty());
   const auto lamps = read_section<std::vector<LampEntry>>(in, "lamps", true, read_lamps);
   const auto relays = read_section<RelayConfig>(in, "relays", true, read_relays);

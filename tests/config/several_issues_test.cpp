@@ -109,6 +109,20 @@ TEST(SeveralIssues, ASectionOfTheWrongTypeIsOneIssueNotOnePerKey) {
   EXPECT_THAT(issues, ElementsAre(Issue("camera", "expected an object, got a string")));
 }
 
+TEST(SeveralIssues, AnotherFormatIsTheOnlyIssue) {
+  const std::string session = R"({"format": "horizon-session/1", "id": "x", "lamps": []})";
+  EXPECT_THAT(issues_of_text(session),
+              ElementsAre(Issue("format",
+                                "unsupported format \"horizon-session/1\" (this "
+                                "version of horizon reads horizon-rig/1)")));
+}
+
+TEST(SeveralIssues, MissingFormatDoesNotStopTheOtherChecks) {
+  const auto issues = issues_of(edited("rig.sim.json", {erase("/format"), set("/api/port", 0)}));
+  EXPECT_THAT(issues, ElementsAre(Issue("format", "missing required key"),
+                                  Issue("api.port", "must be between 1 and 65535, got 0")));
+}
+
 TEST(SeveralIssues, TopLevelMustBeAnObject) {
   EXPECT_THAT(issues_of_text("[1, 2]"), ElementsAre(Issue("", "expected an object, got an array")));
 }

@@ -1,4 +1,5 @@
 #include <map>
+#include <string_view>
 #include <variant>
 
 #include "sections.hpp"
@@ -22,6 +23,14 @@ int frames_per_capture(const CameraConfig& camera) {
   if (const auto* v4l2 = std::get_if<V4l2Camera>(&camera.params))
     frames += v4l2->frames_to_discard;
   return frames;
+}
+
+// "gpiochip0" and "/dev/gpiochip0" name the same chip.
+bool same_chip(std::string_view a, std::string_view b) {
+  const auto bare = [](std::string_view name) {
+    return name.starts_with("/dev/") ? name.substr(5) : name;
+  };
+  return bare(a) == bare(b);
 }
 
 }  // namespace
@@ -56,7 +65,7 @@ void check_gpio_line_conflicts(const RelayConfig& relays, const OperatorInputCon
                                Issues& issues) {
   const auto* gpio_relays = std::get_if<GpioRelays>(&relays.params);
   if (relays.backend != "gpio" || gpio_relays == nullptr || !input.gpio ||
-      input.gpio->chip != gpio_relays->chip)
+      !same_chip(input.gpio->chip, gpio_relays->chip))
     return;
   const auto check_line = [&](unsigned line, const std::string& key) {
     for (std::size_t i = 0; i < gpio_relays->lines.size(); ++i) {

@@ -14,6 +14,10 @@ namespace {
 
 // A lamp must lie nearer its own compass direction than any neighbour's.
 constexpr double kHalfSectorDeg = 22.5;
+// Bench lamps stand tens of centimetres away. Outside this band the position
+// was almost surely written in centimetres or metres rather than millimetres.
+constexpr double kMinLampDistanceMm = 100.0;
+constexpr double kMaxLampDistanceMm = 10000.0;
 
 const std::vector<std::string_view>& standard_names() {
   static const std::vector<std::string_view> names(kLampNames.begin(), kLampNames.end());
@@ -56,12 +60,27 @@ bool read_position(const Json& value, const std::string& path, Issues& issues,
   return all_read;
 }
 
-void check_above_plane(double z, const std::string& path, Issues& issues) {
+bool check_above_plane(double z, const std::string& path, Issues& issues) {
   const std::string where = "(z = " + format_number(z) + " mm)";
   if (z < 0)
     issues.add(path, "lamp is below the target plane " + where);
   else if (z == 0)
     issues.add(path, "lamp is on the target plane " + where + ": it must stand above it");
+  return z > 0;
+}
+
+bool check_distance(const std::array<double, 3>& position, const std::string& path,
+                    Issues& issues) {
+  const auto [x, y, z] = position;
+  const double distance = std::sqrt(x * x + y * y + z * z);
+  if (distance >= kMinLampDistanceMm && distance <= kMaxLampDistanceMm)
+    return true;
+  issues.add(path, "lamp is " + format_number(std::round(distance)) +
+                       " mm from the origin: positions are in millimetres, and a bench lamp "
+                       "stands " +
+                       format_number(kMinLampDistanceMm) + " to " +
+                       format_number(kMaxLampDistanceMm) + " mm away");
+  return false;
 }
 
 // Catches swapped names and flipped signs of x or y, the usual wiring slips.
@@ -83,6 +102,14 @@ void check_direction(const Lamp& lamp, const std::string& path, Issues& issues) 
                        "°: check the lamp's name and the signs of x and y");
 }
 
+// One message per position: the first problem found is the one to fix.
+void check_position(const Lamp& lamp, bool named, const std::string& path, Issues& issues) {
+  const auto& position = lamp.position_mm;
+  if (check_above_plane(position[2], path, issues) && check_distance(position, path, issues) &&
+      named)
+    check_direction(lamp, path, issues);
+}
+
 LampEntry read_lamp(const Json& value, const std::string& path, Issues& issues) {
   LampEntry entry;
   entry.path = path;
@@ -90,11 +117,8 @@ LampEntry read_lamp(const Json& value, const std::string& path, Issues& issues) 
   const bool named = in.required("name", entry.lamp.name, one_of(standard_names(), "lamp name"));
   const std::string position_path = in.path_of("position_mm");
   if (const Json* position = in.required_child("position_mm")) {
-    if (read_position(*position, position_path, issues, entry.lamp.position_mm)) {
-      check_above_plane(entry.lamp.position_mm[2], position_path, issues);
-      if (named)
-        check_direction(entry.lamp, position_path, issues);
-    }
+    if (read_position(*position, position_path, issues, entry.lamp.position_mm))
+      check_position(entry.lamp, named, position_path, issues);
   }
   entry.channel_valid = in.required("relay_channel", entry.lamp.relay_channel, at_least(0));
   in.reject_unknown_keys();

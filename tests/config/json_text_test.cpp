@@ -41,6 +41,17 @@ TEST(JsonText, CommentsAreAllowed) {
   EXPECT_THAT(issues_of_text(text), SizeIs(0));
 }
 
+TEST(JsonText, ByteOrderMarkOfWindowsEditorsIsAccepted) {
+  EXPECT_THAT(issues_of_text("\xEF\xBB\xBF" + example_text("rig.sim.json")), SizeIs(0));
+}
+
+TEST(JsonText, WindowsLineEndingsAreAccepted) {
+  std::string text;
+  for (char c : example_text("rig.sim.json"))
+    text += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_THAT(issues_of_text(text), SizeIs(0));
+}
+
 TEST(JsonText, KeyGivenTwiceIsReportedWithItsPath) {
   std::string text = example_text("rig.sim.json");
   const std::string gain = "\"gain\": 1.0,";

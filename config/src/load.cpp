@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "json_text.hpp"
 #include "rig.hpp"
@@ -18,6 +19,8 @@ namespace {
 std::string read_file_text(const std::filesystem::path& file) {
   std::error_code error;
   const auto status = std::filesystem::status(file, error);
+  if (error && error != std::errc::no_such_file_or_directory)
+    fail_on_file(file, "cannot read the rig config: " + error.message());
   if (!std::filesystem::exists(status))
     fail_on_file(file, "cannot read the rig config: no such file");
   if (std::filesystem::is_directory(status))

@@ -2,6 +2,7 @@
 // or repeats a key.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -96,6 +97,23 @@ TEST(LoadFile, DirectoryIsNotAFile) {
                                                   "cannot read the rig config: this is a "
                                                   "directory, not a file")));
   }
+}
+
+TEST(LoadFile, UnreadableFileSaysWhy) {
+  if (::geteuid() == 0)
+    GTEST_SKIP() << "running as root: every file is readable, so this cannot be tested";
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("unreadable-rig-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(file) << "{}";
+  std::filesystem::permissions(file, std::filesystem::perms::none);
+  try {
+    load_rig_config(file);
+    ADD_FAILURE() << "an unreadable file should not load";
+  } catch (const ConfigError& error) {
+    EXPECT_THAT(error.issues(),
+                ElementsAre(Issue("", "cannot read the rig config: Permission denied")));
+  }
+  std::filesystem::remove(file);
 }
 
 TEST(LoadFile, IssuesNameTheFileAsSource) {

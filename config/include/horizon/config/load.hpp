@@ -27,8 +27,11 @@ class ConfigError : public std::runtime_error {
   std::vector<ConfigIssue> issues_;
 };
 
-// Reads and strictly validates a rig config file. Relative paths inside it
-// (state_dir, token files, sim state files, scene files) are kept as written.
+// Reads and strictly validates a rig config file (docs/config.md). Relative
+// paths inside it (state_dir, token files, sim state files, scene files) are
+// kept as written. Throws ConfigError listing every issue; a missing or
+// unreadable file, or text that is not JSON, is a single issue with an empty
+// path. Lamps come back in the order of kLampNames, whatever the file's order.
 RigConfig load_rig_config(const std::filesystem::path& file);
 
 // The same from JSON text; `source` names it in messages.

@@ -92,6 +92,21 @@ inline auto one_of(std::span<const std::string_view> allowed, std::string what) 
   };
 }
 
+// GPIO chips have well under 512 lines. Larger numbers are the global sysfs
+// numbers of old tutorials (a Raspberry Pi's GPIO 5 is sysfs 517 on recent
+// kernels), which libgpiod does not use.
+inline constexpr unsigned kMaxGpioOffset = 511;
+
+inline auto gpio_offset() {
+  return [](unsigned line) -> Problem {
+    if (line <= kMaxGpioOffset)
+      return std::nullopt;
+    return "line " + std::to_string(line) +
+           " looks like a global sysfs GPIO number: give the line's offset on its chip, as "
+           "gpioinfo lists it (below 512)";
+  };
+}
+
 inline auto non_empty() {
   return [](const std::string& value) -> Problem {
     if (!value.empty())

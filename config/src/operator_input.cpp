@@ -14,7 +14,7 @@ constexpr int kMaxDebounceMs = 1000;
 
 void read_interlock(ObjectReader& in, bool continue_valid, GpioOperatorInput& gpio) {
   unsigned line = 0;
-  if (in.optional("interlock_line", line)) {
+  if (in.optional("interlock_line", line, gpio_offset())) {
     gpio.interlock_line = line;
     if (continue_valid && line == gpio.continue_line)
       in.issues().add(in.path_of("interlock_line"),
@@ -30,7 +30,7 @@ GpioOperatorInput read_gpio_input(const Json& block, const std::string& path, Is
   GpioOperatorInput gpio;
   ObjectReader in(block, path, issues);
   in.required("chip", gpio.chip, non_empty());
-  const bool continue_valid = in.required("continue_line", gpio.continue_line);
+  const bool continue_valid = in.required("continue_line", gpio.continue_line, gpio_offset());
   in.optional("continue_active_low", gpio.continue_active_low);
   read_interlock(in, continue_valid, gpio);
   in.optional("debounce_ms", gpio.debounce_ms, between(0, kMaxDebounceMs));

@@ -37,7 +37,7 @@ void check_distinct_lines(const std::vector<unsigned>& lines, const std::string&
 bool read_lines(ObjectReader& in, std::vector<unsigned>& lines) {
   const Json* value = in.required_child("lines");
   const std::string path = in.path_of("lines");
-  if (value == nullptr || !read_array(*value, path, in.issues(), lines))
+  if (value == nullptr || !read_array(*value, path, in.issues(), lines, gpio_offset()))
     return false;
   if (lines.empty()) {
     in.issues().add(path, "must list one line per relay channel, got none");

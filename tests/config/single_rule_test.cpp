@@ -149,6 +149,11 @@ INSTANTIATE_TEST_SUITE_P(
              "relays.gpio.lines", "must list one line per relay channel, got none"),
         rule("gpio_line_negative", kGpio, {set("/relays/gpio/lines/0", -5)}, "relays.gpio.lines[0]",
              "must be at least 0, got -5"),
+        rule("gpio_line_is_a_sysfs_number", kGpio, {set("/relays/gpio/lines/0", 517)},
+             "relays.gpio.lines[0]",
+             "line 517 looks like a global sysfs GPIO number: give the line's offset on its chip, "
+             "as "
+             "gpioinfo lists it (below 512)"),
         rule("gpio_line_twice", kGpio, {set("/relays/gpio/lines/3", 6)}, "relays.gpio.lines[3]",
              "line 6 is listed twice (also relays.gpio.lines[1])"),
         rule("gpio_active_low_missing", kGpio, {erase("/relays/gpio/active_low")},
@@ -303,6 +308,11 @@ INSTANTIATE_TEST_SUITE_P(
         rule("continue_polarity_not_bool", kGpio,
              {set("/operator_input/gpio/continue_active_low", "yes")},
              "operator_input.gpio.continue_active_low", "expected true or false, got a string"),
+        rule("button_line_is_a_sysfs_number", kGpio,
+             {set("/operator_input/gpio/continue_line", 529)}, "operator_input.gpio.continue_line",
+             "line 529 looks like a global sysfs GPIO number: give the line's offset on its chip, "
+             "as "
+             "gpioinfo lists it (below 512)"),
         rule("interlock_on_continue_line", kGpio, {set("/operator_input/gpio/interlock_line", 17)},
              "operator_input.gpio.interlock_line", "line 17 is also the continue_line"),
         rule("interlock_polarity_without_line", kGpio,

@@ -7,7 +7,7 @@
 namespace horizon::config {
 
 // One paragraph for a person: the bench's name, its backends and which relay
-// channel drives which lamp. Used by `horizon check-config` and at daemon start.
+// channel drives which lamp; for `horizon check-config` and start-up logs.
 std::string summarize(const RigConfig& rig);
 
 }  // namespace horizon::config

@@ -14,6 +14,9 @@ inline constexpr int kExitBadConfig = 2;  // the rig config or the command line 
 // when it is selected; main() calls it after parsing.
 using Action = std::function<int()>;
 
+// `horizon check-config FILE`: validate a rig configuration.
+void add_check_config_command(CLI::App& app, Action& run);
+
 // `horizon inspect FOLDER [--json]`: check and summarise a session or maps folder.
 void add_inspect_command(CLI::App& app, Action& run);
 

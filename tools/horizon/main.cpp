@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
 
   Action run;
   // Subcommands register here.
+  add_check_config_command(app, run);
+  add_inspect_command(app, run);
 
   try {
     app.parse(argc, argv);

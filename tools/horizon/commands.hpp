@@ -20,4 +20,8 @@ void add_check_config_command(CLI::App& app, Action& run);
 // `horizon inspect FOLDER [--json]`: check and summarise a session or maps folder.
 void add_inspect_command(CLI::App& app, Action& run);
 
+// `horizon synth --scene NAME --out DIR ...`: render a session on the simulated
+// bench, with its ground truth in DIR/ground-truth/.
+void add_synth_command(CLI::App& app, Action& run);
+
 }  // namespace horizon::cli

@@ -19,8 +19,11 @@ std::vector<SimLamp> standard_lamps(double distance_mm, double elevation_deg) {
   std::vector<SimLamp> lamps;
   for (std::size_t i = 0; i < kStandardNames.size(); ++i) {
     const double azimuth = radians(45.0 * static_cast<double>(i));
+    // Rounded to a micrometre, so W is at y = 0, not -0.000...
+    const auto micrometres = [](double mm) { return std::round(mm * 1e3) / 1e3 + 0.0; };
     lamps.push_back({kStandardNames[i],
-                     {horizontal * std::sin(azimuth), horizontal * std::cos(azimuth), up},
+                     {micrometres(horizontal * std::sin(azimuth)),
+                      micrometres(horizontal * std::cos(azimuth)), micrometres(up)},
                      1.0});
   }
   return lamps;

@@ -1,12 +1,9 @@
 // horizon synth: renders a complete session folder of a scene on the simulated
 // bench, and its ground truth as a maps folder in DIR/ground-truth/.
 
-#include <openssl/evp.h>
-
+#include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <ctime>
-#include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -16,6 +13,7 @@
 #include "horizon/config/load.hpp"
 #include "horizon/pipeline/io/maps.hpp"
 #include "horizon/pipeline/io/session.hpp"
+#include "horizon/pipeline/io/sha256.hpp"
 #include "horizon/sim/bench.hpp"
 #include "horizon/sim/ground_truth.hpp"
 #include "horizon/sim/session_render.hpp"
@@ -59,27 +57,46 @@ config::RigConfig default_rig() {
   return rig;
 }
 
-cv::Size parse_size(const std::string& text) {
+std::optional<cv::Size> parse_size(const std::string& text) {
   int width = 0;
   int height = 0;
   char x = 0;
   std::istringstream in(text);
-  if (!(in >> width >> x >> height) || x != 'x' || width < 16 || height < 16) {
-    throw CLI::ValidationError("--size", "expected WxH, e.g. 1600x1200, got '" + text + "'");
+  if (!(in >> width >> x >> height) || x != 'x' || width < 16 || height < 16 || !in.eof()) {
+    return std::nullopt;
   }
-  return {width, height};
+  return cv::Size(width, height);
+}
+
+std::string check_size(const std::string& text) {
+  return parse_size(text) ? ""
+                          : "expected WxH of at least 16x16, e.g. 1600x1200, got '" + text + "'";
+}
+
+std::string check_scene(const std::string& name) {
+  const std::vector<std::string> presets = sim::preset_names();
+  if (std::find(presets.begin(), presets.end(), name) != presets.end() ||
+      std::filesystem::is_regular_file(name)) {
+    return "";
+  }
+  std::string known;
+  for (const std::string& preset : presets) {
+    known += (known.empty() ? "" : ", ") + preset;
+  }
+  return "unknown scene preset '" + name + "' and no such file (presets: " + known + ")";
 }
 
 sim::SensorParams sensor_of(const config::CameraConfig& camera, const config::SimCamera& sim,
                             bool realistic) {
-  sim::SensorParams sensor = sim::sensor_preset(realistic ? sim::NoisePreset::Realistic
-                                                          : sim::NoisePreset::None);
+  sim::SensorParams sensor =
+      sim::sensor_preset(realistic ? sim::NoisePreset::Realistic : sim::NoisePreset::None);
   sensor.bit_depth = realistic ? sim.bit_depth : 16;
   sensor.black_level = camera.black_level;
   sensor.gamma = camera.response.gamma;
-  sensor.response = camera.response.kind == config::ResponseKind::Srgb    ? sim::ResponseCurve::Srgb
-                    : camera.response.kind == config::ResponseKind::Gamma ? sim::ResponseCurve::Gamma
-                                                                          : sim::ResponseCurve::Linear;
+  sensor.response = camera.response.kind == config::ResponseKind::Srgb ? sim::ResponseCurve::Srgb
+                    : camera.response.kind == config::ResponseKind::Gamma
+                        ? sim::ResponseCurve::Gamma
+                        : sim::ResponseCurve::Linear;
   return sensor;
 }
 
@@ -103,7 +120,7 @@ SynthRig synth_rig(const config::RigConfig& rig, const SynthOptions& options) {
   SynthRig out;
   out.bench.render.camera = {sim.width, sim.height, sim.camera_height_mm, sim.fov_deg};
   if (!options.size.empty()) {
-    const cv::Size size = parse_size(options.size);
+    const cv::Size size = *parse_size(options.size);
     out.bench.render.camera = sim::with_size(out.bench.render.camera, size.width, size.height);
   }
   out.bench.render.lamps =
@@ -150,28 +167,16 @@ pipeline::SessionManifest manifest_of(const SynthRig& rig, const std::string& sc
   const auto kind = rig.response.kind == config::ResponseKind::Srgb    ? pipeline::Response::Srgb
                     : rig.response.kind == config::ResponseKind::Gamma ? pipeline::Response::Gamma
                                                                        : pipeline::Response::Linear;
-  manifest.camera = {{kind, rig.response.gamma}, rig.black_level, rig.exposure.exposure_us,
-                     rig.exposure.gain};
+  manifest.camera = {
+      {kind, rig.response.gamma}, rig.black_level, rig.exposure.exposure_us, rig.exposure.gain};
   const sim::CheckerboardTarget& board = rig.bench.checkerboard;
-  manifest.geometry.checkerboard =
-      pipeline::CheckerboardGeometry{"checkerboard.png", board.inner_cols, board.inner_rows, board.square_mm};
+  pipeline::CheckerboardGeometry geometry;
+  geometry.inner_cols = board.inner_cols;
+  geometry.inner_rows = board.inner_rows;
+  geometry.square_mm = board.square_mm;
+  manifest.geometry.checkerboard = geometry;
   manifest.extra["synth"] = {{"scene", scene}, {"seed", rig.seed}};
   return manifest;
-}
-
-std::string sha256_of_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr);
-  std::string hex;
-  char byte[3];
-  for (unsigned int i = 0; i < length; ++i) {
-    std::snprintf(byte, sizeof byte, "%02x", digest[i]);
-    hex += byte;
-  }
-  return hex;
 }
 
 pipeline::Maps maps_of(const sim::GroundTruth& truth, const pipeline::SessionManifest& session,
@@ -181,12 +186,16 @@ pipeline::Maps maps_of(const sim::GroundTruth& truth, const pipeline::SessionMan
   maps.height = truth.height;
   maps.homography_px_to_mm = truth.homography_px_to_mm;
   for (const sim::TrueHorizon& horizon : truth.horizons) {
-    maps.directions.push_back({horizon.name, horizon.azimuth_deg, horizon.elevation_deg});
+    pipeline::HorizonMap map;
+    map.name = horizon.name;
+    map.azimuth_deg = horizon.azimuth_deg;
+    map.elevation_deg = horizon.elevation_deg;
+    maps.directions.push_back(map);
   }
   maps.normals = truth.normals;
   maps.albedo = truth.albedo;
   maps.session_id = session.id;
-  maps.session_sha256 = sha256_of_file(session_folder / "session.json");
+  maps.session_sha256 = pipeline::sha256_file(session_folder / pipeline::kSessionManifestFile);
   maps.pipeline_version = "horizon-sim ground truth";
   maps.pipeline_parameters = {{"source", "exact, from the height field"}};
   return maps;
@@ -235,9 +244,11 @@ void add_synth_command(CLI::App& app, Action& run) {
   CLI::App* synth = app.add_subcommand(
       "synth", "render a session folder of a scene on the simulated bench, with its ground truth");
   synth->add_option("--scene", options->scene, "preset name or scene JSON file (docs/sim.md)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(check_scene);
   synth->add_option("--out", options->out, "session folder to write")->required();
-  synth->add_option("--size", options->size, "image size WxH (default: the rig's, 1600x1200)");
+  synth->add_option("--size", options->size, "image size WxH (default: the rig's, 1600x1200)")
+      ->check(check_size);
   synth->add_option("--noise", options->noise, "none or realistic (default: the rig's)")
       ->check(CLI::IsMember({"none", "realistic"}));
   synth->add_option("--seed", options->seed, "noise seed (default: the rig's)");

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# `horizon synth` renders a session `horizon inspect` accepts, for every preset,
+# with a ground-truth maps folder inside it; bad arguments fail clearly.
+#   usage: synth.sh HORIZON_BINARY SOURCE_DIR
+set -euo pipefail
+horizon=${1:?usage: synth.sh HORIZON_BINARY SOURCE_DIR}
+source_dir=${2:?usage: synth.sh HORIZON_BINARY SOURCE_DIR}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+fail() {
+  echo "--- output of the last command:" >&2
+  cat "$work/out" >&2
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# run STATUS ARGS...: runs horizon ARGS, expects exit STATUS, keeps the output.
+run() {
+  local expected=$1 status=0
+  shift
+  "$horizon" "$@" >"$work/out" 2>&1 || status=$?
+  [ "$status" -eq "$expected" ] || fail "horizon $* exited $status, expected $expected"
+}
+
+expect_line() {
+  grep -qF -- "$1" "$work/out" || fail "no line containing: $1"
+}
+
+for scene in small-objects plaster tall-boxes grooves white-reference checkerboard; do
+  echo "synth $scene"
+  run 0 synth --scene "$scene" --out "$work/$scene" --size 160x120 --seed 2
+  expect_line "synth: [18/18] dark"
+  run 0 inspect "$work/$scene"
+  expect_line "sound session folder"
+  expect_line "images    160x120 px greyscale, 16-bit (18 files)"
+  expect_line "geometry  checkerboard checkerboard.png: 9x6 inner corners, 30.00 mm squares"
+  run 0 inspect "$work/$scene/ground-truth"
+  expect_line "sound maps folder"
+  [ -f "$work/$scene/ground-truth/shadows/NW-cast.png" ] || fail "no true shadow masks"
+done
+
+echo "the same seed renders the same images"
+run 0 synth --scene grooves --out "$work/again" --size 160x120 --seed 2
+cmp -s "$work/grooves/target/E.png" "$work/again/target/E.png" || fail "target/E.png differs"
+
+echo "the rig config gives the lamps and the camera"
+run 0 synth --scene tall-boxes --out "$work/rig" --config "$source_dir/config/rig.sim.json" \
+  --size 160x120 --noise none
+run 0 inspect "$work/rig"
+expect_line "NE       350.0     350.0     495.0"
+
+echo "bad arguments"
+run 2 synth --scene small-objects --out "$work/bad" --size 16
+run 2 synth --scene small-objects --out "$work/bad" --noise loud
+run 2 synth --scene no-such-scene --out "$work/bad" --size 160x120
+expect_line "unknown scene preset"
+[ ! -e "$work/bad/session.json" ] || fail "a failed synth left a session behind"
+echo "synth ok"

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "horizon/drivers/hardware_fault.hpp"
@@ -101,6 +102,21 @@ TEST(SimRelayBank, StateFileOutlivesTheProcess) {
   EXPECT_FALSE(read_relay_state(file)[4]);
   EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
   EXPECT_FALSE(bench->lamps_lit()[4]);
+}
+
+TEST(SimRelayBank, StateFileFolderIsCreatedAndGarbageIsAFault) {
+  const TempDir dir;
+  const auto file = dir.path() / "state" / "relays.json";
+  SimRelayBank relays({8, file, {}});
+  relays.set(1, true);
+  EXPECT_TRUE(read_relay_state(file)[1]);
+  std::ofstream(file) << "not json";
+  try {
+    SimRelayBank broken({8, file, {}});
+    FAIL() << "expected a fault";
+  } catch (const HardwareFault& fault) {
+    EXPECT_EQ(fault.code(), FaultCode::IoError);
+  }
 }
 
 TEST(SimRelayBank, StuckRelayShowsInReadBack) {

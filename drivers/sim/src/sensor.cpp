@@ -12,6 +12,7 @@ namespace {
 // The per-pixel model of one frame, with everything that does not vary per pixel.
 struct PixelModel {
   SensorParams sensor;
+  double gain;
   double signal_per_radiance;  // fraction of full scale per unit radiance
   double max_code;
 };
@@ -36,6 +37,25 @@ void check(const SensorParams& sensor) {
     throw std::invalid_argument("sensor bit depth must be 8, 10, 12 or 16, got " +
                                 std::to_string(b));
   }
+}
+
+}  // namespace
+
+namespace {
+
+// One row through the sensor chain; returns how many of its pixels saturated.
+int expose_row(const float* radiance, std::uint16_t* out, int cols, const PixelModel& model,
+               cv::RNG& rng) {
+  const SensorParams& sensor = model.sensor;
+  int saturated = 0;
+  for (int col = 0; col < cols; ++col) {
+    const double signal = radiance[col] * model.signal_per_radiance;
+    const double linear = add_noise(signal, sensor, rng) * model.gain + sensor.black_level;
+    const double code = std::round(encode_response(linear, sensor) * model.max_code);
+    saturated += code >= model.max_code ? 1 : 0;
+    out[col] = static_cast<std::uint16_t>(std::lround(code / model.max_code * 65535.0));
+  }
+  return saturated;
 }
 
 }  // namespace
@@ -87,28 +107,20 @@ ExposedFrame expose(const cv::Mat& radiance, const Exposure& exposure, const Sen
                     std::uint64_t noise_seed, std::uint64_t noise_stream) {
   CV_Assert(radiance.type() == CV_32FC1);
   check(sensor);
-  const PixelModel model{sensor,
+  const PixelModel model{sensor, exposure.gain,
                          sensor.sensitivity * exposure.exposure_us / sensor.reference_exposure_us,
                          static_cast<double>((1 << sensor.bit_depth) - 1)};
   ExposedFrame frame{cv::Mat(radiance.size(), CV_16UC1), 0};
   std::atomic<int> saturated{0};
   const std::uint64_t stream_seed = mix_seed(noise_seed, noise_stream);
   cv::parallel_for_(cv::Range(0, radiance.rows), [&](const cv::Range& rows) {
-    int row_saturated = 0;
+    int rows_saturated = 0;
     for (int row = rows.start; row < rows.end; ++row) {
       cv::RNG rng(mix_seed(stream_seed, static_cast<std::uint64_t>(row)));
-      const float* in = radiance.ptr<float>(row);
-      auto* out = frame.image.ptr<std::uint16_t>(row);
-      for (int col = 0; col < radiance.cols; ++col) {
-        const double signal = in[col] * model.signal_per_radiance;
-        const double charge = add_noise(signal, sensor, rng) * exposure.gain;
-        const double linear = charge + sensor.black_level;
-        const double code = std::round(encode_response(linear, sensor) * model.max_code);
-        row_saturated += code >= model.max_code ? 1 : 0;
-        out[col] = static_cast<std::uint16_t>(std::lround(code / model.max_code * 65535.0));
-      }
+      rows_saturated += expose_row(radiance.ptr<float>(row), frame.image.ptr<std::uint16_t>(row),
+                                   radiance.cols, model, rng);
     }
-    saturated += row_saturated;
+    saturated += rows_saturated;
   });
   frame.saturated_pixels = saturated.load();
   return frame;

@@ -30,6 +30,10 @@ void fsync_path(const std::filesystem::path& path, int flags) {
 // state or the new one, never half of either.
 void write_atomically(const std::filesystem::path& file, const std::string& text) {
   const std::filesystem::path temporary = file.string() + ".tmp";
+  std::error_code ignored;  // a missing folder shows as the write failing below
+  if (file.has_parent_path()) {
+    std::filesystem::create_directories(file.parent_path(), ignored);
+  }
   {
     std::ofstream out(temporary, std::ios::trunc);
     out << text;

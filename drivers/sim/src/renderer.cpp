@@ -54,8 +54,7 @@ Renderer::Renderer(const Scene& scene, RenderSetup setup)
     : setup_(std::move(setup)),
       field_(rasterize(scene, grid_for(scene, setup_.camera, setup_.optics.cells_per_pixel))),
       surface_(detail::view_surface(field_, setup_.camera)),
-      shading_(setup_.lamps.size()),
-      radiance_(setup_.lamps.size()) {}
+      shading_(setup_.lamps.size()) {}
 
 const LampShading& Renderer::shading(int lamp) const {
   if (lamp < 0 || lamp >= lamp_count()) {
@@ -69,15 +68,8 @@ const LampShading& Renderer::shading(int lamp) const {
   return *cached;
 }
 
-const cv::Mat& Renderer::radiance(int lamp) const {
-  const LampShading& lit = shading(lamp);
-  const std::lock_guard lock(cache_mutex_);
-  auto& cached = radiance_[static_cast<std::size_t>(lamp)];
-  if (!cached) {
-    cached =
-        std::make_unique<cv::Mat>(render_lit(setup_.lamps[static_cast<std::size_t>(lamp)], lit));
-  }
-  return *cached;
+cv::Mat Renderer::radiance(int lamp) const {
+  return render_lit(setup_.lamps[static_cast<std::size_t>(lamp)], shading(lamp));
 }
 
 // Direct light, stray light seen through the sky view, and one bounce: the part

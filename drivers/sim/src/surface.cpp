@@ -44,10 +44,7 @@ double rise_toward(const cv::Vec3f& normal, const cv::Vec2d& dir) {
 // sampled at each pixel's visible point.
 void view_horizon(const HeightField& field, int k, SurfaceView& view) {
   cv::Mat& out = view.horizon_deg[static_cast<std::size_t>(k)];
-  if (field.max_height() == field.min_height()) {
-    out.setTo(0.0F);  // a flat target hides no sky
-    return;
-  }
+  out.create(view.albedo.size(), CV_32FC1);
   const cv::Vec2d dir = compass(45.0 * k);
   const cv::Mat grid =
       horizon_tan_grid(field.height(), field.cell_mm(), static_cast<int>(std::lround(dir[0])),
@@ -89,9 +86,6 @@ SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera) 
   view.point_mm.create(size, CV_32FC3);
   view.normal.create(size, CV_32FC3);
   view.albedo.create(size, CV_32FC1);
-  for (cv::Mat& horizon : view.horizon_deg) {
-    horizon.create(size, CV_32FC1);
-  }
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       for (int col = 0; col < size.width; ++col) {
@@ -99,6 +93,12 @@ SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera) 
       }
     }
   });
+  if (field.max_height() == field.min_height()) {
+    // A flat target hides no sky: one shared map of zeros saves memory.
+    view.horizon_deg.fill(cv::Mat::zeros(size, CV_32FC1));
+    view.sky_view = cv::Mat::ones(size, CV_32FC1);
+    return view;
+  }
   for (int k = 0; k < 8; ++k) {
     view_horizon(field, k, view);
   }

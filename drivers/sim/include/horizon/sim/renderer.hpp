@@ -62,10 +62,11 @@ class Renderer {
   const SurfaceView& surface() const { return surface_; }
   int lamp_count() const { return static_cast<int>(setup_.lamps.size()); }
 
-  // Cached after the first call; thread-safe.
+  // Cached after the first call (the shadow march is the costly part); thread-safe.
   const LampShading& shading(int lamp) const;
-  // Radiance seen by the camera (relative units) with one lamp on.
-  const cv::Mat& radiance(int lamp) const;
+  // Radiance seen by the camera (relative units) with one lamp on, from the
+  // cached shading (a blur and a few products: cheap, so not cached).
+  cv::Mat radiance(int lamp) const;
   // Lamps add: the sum of the single-lamp images.
   cv::Mat radiance(const std::vector<bool>& lamps_on) const;
 
@@ -82,7 +83,6 @@ class Renderer {
   SurfaceView surface_;
   mutable std::mutex cache_mutex_;
   mutable std::vector<std::unique_ptr<LampShading>> shading_;
-  mutable std::vector<std::unique_ptr<cv::Mat>> radiance_;
 };
 
 // The grid a scene is rasterised on for a camera: its footprint (and the

@@ -50,6 +50,18 @@ run 0 synth --scene tall-boxes --out "$work/rig" --config "$source_dir/config/ri
 run 0 inspect "$work/rig"
 expect_line "NE       350.0     350.0     495.0"
 
+echo "a scene described in JSON"
+cat >"$work/desk.json" <<'JSON'
+{"name": "desk", "extent_mm": [200, 150],
+ "prints": [{"type": "text", "region_mm": [-90, 30, 80, 40]}],
+ "solids": [{"type": "box", "center_mm": [20, -20], "size_mm": [30, 20], "height_mm": 10},
+            {"type": "pit", "center_mm": [-40, -30], "radius_mm": 8, "depth_mm": 3}]}
+JSON
+run 0 synth --scene "$work/desk.json" --out "$work/desk" --size 160x120 --noise none
+run 0 inspect "$work/desk/ground-truth"
+expect_line "sound maps folder"
+run 2 synth --scene "$work/missing.json" --out "$work/bad"
+
 echo "bad arguments"
 run 2 synth --scene small-objects --out "$work/bad" --size 16
 run 2 synth --scene small-objects --out "$work/bad" --noise loud

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "horizon/config/load.hpp"
+#include "horizon/drivers/sim_rig.hpp"
 #include "horizon/pipeline/io/maps.hpp"
 #include "horizon/pipeline/io/session.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
@@ -23,39 +24,13 @@ namespace horizon::cli {
 namespace {
 
 struct SynthOptions {
-  std::string scene = "small-objects";
+  std::string scene;  // empty: the rig's (small-objects by default)
   std::string out;
   std::string size;   // WxH; empty: the rig's
   std::string noise;  // none | realistic; empty: the rig's
   std::optional<std::uint64_t> seed;
   std::string config;
 };
-
-// Everything the session needs besides the images.
-struct SynthRig {
-  sim::BenchParams bench;
-  sim::SensorParams sensor;
-  sim::Exposure exposure;
-  std::uint64_t seed = 1;
-  config::Response response;
-  double black_level = 0.0;
-};
-
-// The bulbs of a rig differ the same way whatever the noise seed.
-constexpr std::uint64_t kImbalanceSeed = 7;
-
-config::RigConfig default_rig() {
-  config::RigConfig rig;
-  rig.name = "synth";
-  const std::vector<sim::SimLamp> lamps = sim::standard_lamps();
-  for (std::size_t i = 0; i < lamps.size(); ++i) {
-    const cv::Vec3d p = lamps[i].position_mm;
-    rig.lamps.push_back({lamps[i].name, {p[0], p[1], p[2]}, static_cast<int>(i)});
-  }
-  rig.camera.backend = "sim";
-  rig.camera.params = config::SimCamera{};
-  return rig;
-}
 
 std::optional<cv::Size> parse_size(const std::string& text) {
   int width = 0;
@@ -86,53 +61,23 @@ std::string check_scene(const std::string& name) {
   return "unknown scene preset '" + name + "' and no such file (presets: " + known + ")";
 }
 
-sim::SensorParams sensor_of(const config::CameraConfig& camera, const config::SimCamera& sim,
-                            bool realistic) {
-  sim::SensorParams sensor =
-      sim::sensor_preset(realistic ? sim::NoisePreset::Realistic : sim::NoisePreset::None);
-  sensor.bit_depth = realistic ? sim.bit_depth : 16;
-  sensor.black_level = camera.black_level;
-  sensor.gamma = camera.response.gamma;
-  sensor.response = camera.response.kind == config::ResponseKind::Srgb ? sim::ResponseCurve::Srgb
-                    : camera.response.kind == config::ResponseKind::Gamma
-                        ? sim::ResponseCurve::Gamma
-                        : sim::ResponseCurve::Linear;
-  return sensor;
+config::NoiseLevel noise_of(const std::string& text) {
+  return text == "realistic" ? config::NoiseLevel::Realistic : config::NoiseLevel::None;
 }
 
-std::vector<sim::SimLamp> lamps_of(const config::RigConfig& rig) {
-  std::vector<sim::SimLamp> lamps;
-  for (const config::Lamp& lamp : rig.lamps) {
-    const auto& p = lamp.position_mm;
-    lamps.push_back({lamp.name, {p[0], p[1], p[2]}, 1.0});
+drivers::SimRig synth_rig(const config::RigConfig& rig, const SynthOptions& options) {
+  drivers::SimRigOverrides overrides;
+  if (!options.scene.empty()) {
+    overrides.scene = options.scene;
   }
-  return lamps;
-}
-
-// A noise-free bench is an ideal one: balanced bulbs, no stray light.
-SynthRig synth_rig(const config::RigConfig& rig, const SynthOptions& options) {
-  if (rig.camera.backend != "sim") {
-    throw CLI::ValidationError("--config", "the rig's camera is not the sim backend");
-  }
-  config::SimCamera sim = std::get<config::SimCamera>(rig.camera.params);
-  const bool realistic = options.noise.empty() ? sim.noise == config::NoiseLevel::Realistic
-                                               : options.noise == "realistic";
-  SynthRig out;
-  out.bench.render.camera = {sim.width, sim.height, sim.camera_height_mm, sim.fov_deg};
   if (!options.size.empty()) {
-    const cv::Size size = *parse_size(options.size);
-    out.bench.render.camera = sim::with_size(out.bench.render.camera, size.width, size.height);
+    overrides.size = parse_size(options.size);
   }
-  out.bench.render.lamps =
-      sim::with_imbalance(lamps_of(rig), realistic ? sim.lamp_imbalance : 0.0, kImbalanceSeed);
-  out.bench.render.optics.stray_light = realistic ? sim.stray_light : 0.0;
-  out.bench.scene = sim::load_scene(options.scene);
-  out.sensor = sensor_of(rig.camera, sim, realistic);
-  out.exposure = {rig.camera.exposure_us, rig.camera.gain};
-  out.seed = options.seed.value_or(sim.seed);
-  out.response = rig.camera.response;
-  out.black_level = rig.camera.black_level;
-  return out;
+  if (!options.noise.empty()) {
+    overrides.noise = noise_of(options.noise);
+  }
+  overrides.seed = options.seed;
+  return drivers::sim_rig_from_config(rig, overrides);
 }
 
 void report_progress(const std::string& image, int index, int total) {
@@ -157,25 +102,38 @@ std::string utc_now(const char* format) {
   return text;
 }
 
-pipeline::SessionManifest manifest_of(const SynthRig& rig, const std::string& scene) {
+pipeline::Response response_of(config::ResponseKind kind) {
+  switch (kind) {
+    case config::ResponseKind::Srgb:
+      return pipeline::Response::Srgb;
+    case config::ResponseKind::Gamma:
+      return pipeline::Response::Gamma;
+    case config::ResponseKind::Linear:
+      break;
+  }
+  return pipeline::Response::Linear;
+}
+
+pipeline::SessionManifest manifest_of(const drivers::SimRig& rig,
+                                      const config::CameraConfig& camera) {
   pipeline::SessionManifest manifest;
+  const std::string& scene = rig.bench.scene.name;
   manifest.id = utc_now("%Y-%m-%dT%H%M%S") + "-" + scene;
   manifest.created = utc_now("%Y-%m-%dT%H:%M:%SZ");
   for (const sim::SimLamp& lamp : rig.bench.render.lamps) {
     manifest.lamps.push_back({lamp.name, lamp.position_mm});
   }
-  const auto kind = rig.response.kind == config::ResponseKind::Srgb    ? pipeline::Response::Srgb
-                    : rig.response.kind == config::ResponseKind::Gamma ? pipeline::Response::Gamma
-                                                                       : pipeline::Response::Linear;
-  manifest.camera = {
-      {kind, rig.response.gamma}, rig.black_level, rig.exposure.exposure_us, rig.exposure.gain};
+  manifest.camera = {{response_of(camera.response.kind), camera.response.gamma},
+                     camera.black_level,
+                     rig.exposure.exposure_us,
+                     rig.exposure.gain};
   const sim::CheckerboardTarget& board = rig.bench.checkerboard;
   pipeline::CheckerboardGeometry geometry;
   geometry.inner_cols = board.inner_cols;
   geometry.inner_rows = board.inner_rows;
   geometry.square_mm = board.square_mm;
   manifest.geometry.checkerboard = geometry;
-  manifest.extra["synth"] = {{"scene", scene}, {"seed", rig.seed}};
+  manifest.extra["synth"] = {{"scene", scene}, {"seed", rig.camera.seed}};
   return manifest;
 }
 
@@ -218,15 +176,15 @@ void write_truth_extras(const std::filesystem::path& folder, const sim::GroundTr
 }
 
 int run_synth(const SynthOptions& options) {
-  const config::RigConfig rig_config =
-      options.config.empty() ? default_rig() : config::load_rig_config(options.config);
-  const SynthRig rig = synth_rig(rig_config, options);
+  const config::RigConfig config = options.config.empty() ? drivers::default_sim_rig_config()
+                                                          : config::load_rig_config(options.config);
+  const drivers::SimRig rig = synth_rig(config, options);
   sim::SimBench bench(rig.bench);
   const sim::SyntheticSession session =
-      sim::render_session(bench, rig.exposure, rig.sensor, rig.seed, report_progress);
+      sim::render_session(bench, rig.exposure, rig.camera.sensor, rig.camera.seed, report_progress);
   const std::filesystem::path out(options.out);
   const pipeline::SessionManifest written =
-      pipeline::write_session(out, manifest_of(rig, options.scene), images_of(session));
+      pipeline::write_session(out, manifest_of(rig, config.camera), images_of(session));
   std::cerr << "synth: ground truth\n";
   const sim::GroundTruth truth = sim::ground_truth(*bench.renderer(sim::Target::Scene));
   pipeline::Maps maps = maps_of(truth, written, out);
@@ -243,8 +201,10 @@ void add_synth_command(CLI::App& app, Action& run) {
   auto options = std::make_shared<SynthOptions>();
   CLI::App* synth = app.add_subcommand(
       "synth", "render a session folder of a scene on the simulated bench, with its ground truth");
-  synth->add_option("--scene", options->scene, "preset name or scene JSON file (docs/sim.md)")
-      ->capture_default_str()
+  synth
+      ->add_option(
+          "--scene", options->scene,
+          "preset name or scene JSON file (docs/sim.md; default: the rig's, small-objects)")
       ->check(check_scene);
   synth->add_option("--out", options->out, "session folder to write")->required();
   synth->add_option("--size", options->size, "image size WxH (default: the rig's, 1600x1200)")

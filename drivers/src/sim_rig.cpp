@@ -1,0 +1,95 @@
+#include "horizon/drivers/sim_rig.hpp"
+
+#include <stdexcept>
+
+namespace horizon::drivers {
+
+namespace {
+
+sim::ResponseCurve curve_of(config::ResponseKind kind) {
+  switch (kind) {
+    case config::ResponseKind::Srgb:
+      return sim::ResponseCurve::Srgb;
+    case config::ResponseKind::Gamma:
+      return sim::ResponseCurve::Gamma;
+    case config::ResponseKind::Linear:
+      break;
+  }
+  return sim::ResponseCurve::Linear;
+}
+
+sim::SensorParams sensor_of(const config::CameraConfig& camera, const config::SimCamera& block,
+                            bool realistic) {
+  sim::SensorParams sensor =
+      sim::sensor_preset(realistic ? sim::NoisePreset::Realistic : sim::NoisePreset::None);
+  sensor.bit_depth = realistic ? block.bit_depth : 16;
+  sensor.response = curve_of(camera.response.kind);
+  sensor.gamma = camera.response.gamma;
+  sensor.black_level = camera.black_level;
+  return sensor;
+}
+
+std::vector<sim::SimLamp> lamps_of(const config::RigConfig& rig) {
+  std::vector<sim::SimLamp> lamps;
+  for (const config::Lamp& lamp : rig.lamps) {
+    const auto& p = lamp.position_mm;
+    lamps.push_back({lamp.name, {p[0], p[1], p[2]}, 1.0});
+  }
+  return lamps;
+}
+
+sim::SimRelayParams relays_of(const config::RigConfig& rig) {
+  sim::SimRelayParams relays;
+  relays.channels = config::relay_channel_count(rig.relays);
+  relays.lamp_of_channel.assign(static_cast<std::size_t>(relays.channels), -1);
+  for (std::size_t i = 0; i < rig.lamps.size(); ++i) {
+    const int channel = rig.lamps[i].relay_channel;
+    if (channel >= 0 && channel < relays.channels) {
+      relays.lamp_of_channel[static_cast<std::size_t>(channel)] = static_cast<int>(i);
+    }
+  }
+  if (const auto* sim_relays = std::get_if<config::SimRelays>(&rig.relays.params)) {
+    relays.state_file = sim_relays->state_file;
+  }
+  return relays;
+}
+
+}  // namespace
+
+SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& overrides) {
+  const auto* block = std::get_if<config::SimCamera>(&rig.camera.params);
+  if (rig.camera.backend != "sim" || block == nullptr) {
+    throw std::invalid_argument("the rig's camera is '" + rig.camera.backend + "', not the sim");
+  }
+  const bool realistic = overrides.noise.value_or(block->noise) == config::NoiseLevel::Realistic;
+  const cv::Size size = overrides.size.value_or(cv::Size(block->width, block->height));
+  SimRig out;
+  out.bench.render.camera = {size.width, size.height, block->camera_height_mm, block->fov_deg};
+  out.bench.render.lamps = sim::with_imbalance(
+      lamps_of(rig), realistic ? block->lamp_imbalance : 0.0, kSimImbalanceSeed);
+  out.bench.render.optics.stray_light = realistic ? block->stray_light : 0.0;
+  out.bench.scene = sim::load_scene(overrides.scene.value_or(block->scene));
+  out.camera.sensor = sensor_of(rig.camera, *block, realistic);
+  out.camera.seed = overrides.seed.value_or(block->seed);
+  out.camera.latency = std::chrono::milliseconds(static_cast<long long>(block->latency_ms));
+  out.relays = relays_of(rig);
+  out.exposure = {rig.camera.exposure_us, rig.camera.gain};
+  return out;
+}
+
+config::RigConfig default_sim_rig_config() {
+  config::RigConfig rig;
+  rig.name = "standard simulated bench";
+  const std::vector<sim::SimLamp> lamps = sim::standard_lamps();
+  for (std::size_t i = 0; i < lamps.size(); ++i) {
+    const cv::Vec3d p = lamps[i].position_mm;
+    rig.lamps.push_back({lamps[i].name, {p[0], p[1], p[2]}, static_cast<int>(i)});
+  }
+  rig.relays.backend = "sim";
+  rig.relays.params = config::SimRelays{};
+  rig.camera.backend = "sim";
+  rig.camera.params = config::SimCamera{};
+  return rig;
+}
+
+}  // namespace horizon::drivers

@@ -122,8 +122,9 @@ void check_invertible(const cv::Matx33d& h) {
 
 PlaneGeometry fit_checkerboard(const cv::Mat& image, const CheckerboardSpec& board,
                                const GeometryParams& params) {
-  if (board.inner_cols < 2 || board.inner_rows < 2 || board.square_mm <= 0) {
-    throw GeometryError("checkerboard needs at least 2x2 inner corners and a positive square size");
+  // OpenCV's detector needs more than two inner corners each way.
+  if (board.inner_cols < 3 || board.inner_rows < 3 || board.square_mm <= 0) {
+    throw GeometryError("checkerboard needs at least 3x3 inner corners and a positive square size");
   }
   const cv::Mat gray = to_8bit(image);
   const std::vector<cv::Point2f> px = find_corners(gray, board);

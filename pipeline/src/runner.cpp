@@ -19,7 +19,12 @@ class StageClock {
     if (progress_)
       progress_(stage, fraction_before);
     const auto start = std::chrono::steady_clock::now();
-    work();
+    try {
+      work();
+    } catch (const cv::Exception& error) {
+      // OpenCV reports bad input as exceptions; say which stage met it.
+      throw PipelineError(std::string(stage) + ": " + error.err);
+    }
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
     result_.timings.push_back({stage, elapsed.count()});
   }

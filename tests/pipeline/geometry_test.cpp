@@ -90,6 +90,11 @@ TEST(Checkerboard, WrongCornerCountIsAClearError) {
   }
 }
 
+TEST(Checkerboard, TooFewCornersIsAClearError) {
+  EXPECT_THROW(fit_checkerboard(cv::Mat(48, 64, CV_8UC1, cv::Scalar(128)), {2, 2, 5.0}),
+               GeometryError);
+}
+
 TEST(Checkerboard, BlankImageIsAClearError) {
   EXPECT_THROW(fit_checkerboard(cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)), {9, 6, 5.0}),
                GeometryError);

@@ -20,4 +20,7 @@ void add_check_config_command(CLI::App& app, Action& run);
 // `horizon inspect FOLDER [--json]`: check and summarise a session or maps folder.
 void add_inspect_command(CLI::App& app, Action& run);
 
+// `horizon process SESSION --out DIR`: run the pipeline offline.
+void add_process_command(CLI::App& app, Action& run);
+
 }  // namespace horizon::cli

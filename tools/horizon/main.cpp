@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   // Subcommands register here.
   add_check_config_command(app, run);
   add_inspect_command(app, run);
+  add_process_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -7,3 +7,9 @@ target_include_directories(horizon_pipeline PUBLIC include)
 target_link_libraries(horizon_pipeline
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto Threads::Threads horizon_warnings)
+
+# The per-pixel loops over the eight lamps are where the pipeline's time goes;
+# -O3 lets GCC vectorise them (RelWithDebInfo otherwise builds with -O2). Only
+# for those files: GCC 12 gives false -Wrestrict warnings in <string> at -O3.
+set_source_files_properties(src/normals.cpp src/reference.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>")

@@ -1,6 +1,7 @@
 #include "horizon/pipeline/normals.hpp"
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,31 +12,44 @@ namespace {
 
 constexpr int kMaxLamps = 8;
 
+// One pixel's observations, structure-of-arrays so the per-lamp loops stay
+// simple for the compiler. Lamp k is in a set when bit k of the mask is set.
 struct PixelSamples {
   int count = 0;
-  std::array<cv::Vec3f, kMaxLamps> direction;
-  std::array<float, kMaxLamps> value;
-  std::array<bool, kMaxLamps> usable;
+  std::array<float, kMaxLamps> lx{}, ly{}, lz{};  // unit direction to each lamp
+  std::array<float, kMaxLamps> value{};
+  unsigned usable = 0;  // trusted: reference fine, nothing clipped
 };
+
+bool has(unsigned mask, int k) {
+  return ((mask >> k) & 1u) != 0;
+}
 
 // A symmetric 3x3 matrix by its six distinct entries.
 struct Sym3 {
   float xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-
-  cv::Vec3f operator*(const cv::Vec3f& v) const {
-    return {xx * v[0] + xy * v[1] + xz * v[2], xy * v[0] + yy * v[1] + yz * v[2],
-            xz * v[0] + yz * v[1] + zz * v[2]};
-  }
 };
 
 struct Fit {
-  cv::Vec3f g;  // albedo * normal
-  Sym3 a_inv;   // inverse of the normal-equation matrix, for leave-one-out predictions
+  float gx = 0, gy = 0, gz = 0;  // albedo * normal
+  Sym3 a_inv;  // inverse of the normal-equation matrix, for leave-one-out predictions
   bool ok = false;
+
+  float albedo() const { return std::sqrt(gx * gx + gy * gy + gz * gz); }
+  float predict(const PixelSamples& s, int k) const {
+    return s.lx[k] * gx + s.ly[k] * gy + s.lz[k] * gz;
+  }
+  // l^T A^-1 l: how much lamp k's own value decides the fit (1: entirely).
+  float leverage(const PixelSamples& s, int k) const {
+    const float x = s.lx[k], y = s.ly[k], z = s.lz[k];
+    const Sym3& m = a_inv;
+    return m.xx * x * x + m.yy * y * y + m.zz * z * z +
+           2.0f * (m.xy * x * y + m.xz * x * z + m.yz * y * z);
+  }
 };
 
-// The inverse by cofactors; nullopt-like `ok = false` when near singular
-// (the used lamps' directions nearly coplanar).
+// The inverse by cofactors; false when near singular (the used lamps'
+// directions nearly coplanar).
 bool invert(const Sym3& a, Sym3& inv) {
   const float c_xx = a.yy * a.zz - a.yz * a.yz;
   const float c_xy = a.xz * a.yz - a.xy * a.zz;
@@ -54,27 +68,31 @@ bool invert(const Sym3& a, Sym3& inv) {
 }
 
 // Least squares of l_k . g = I_k over the used lamps, through the 3x3 normal
-// equations; allocation-free.
-Fit solve(const PixelSamples& s, const std::array<bool, kMaxLamps>& used) {
+// equations. Unused lamps enter with weight 0, which keeps the loop branch-free.
+Fit solve(const PixelSamples& s, unsigned used) {
   Sym3 a;
-  cv::Vec3f b;
+  float bx = 0, by = 0, bz = 0;
   for (int k = 0; k < s.count; ++k) {
-    if (!used[k])
-      continue;
-    const cv::Vec3f& l = s.direction[k];
-    a.xx += l[0] * l[0];
-    a.xy += l[0] * l[1];
-    a.xz += l[0] * l[2];
-    a.yy += l[1] * l[1];
-    a.yz += l[1] * l[2];
-    a.zz += l[2] * l[2];
-    b += l * s.value[k];
+    const float w = has(used, k) ? 1.0f : 0.0f;
+    const float x = w * s.lx[k], y = w * s.ly[k], z = w * s.lz[k];
+    a.xx += x * s.lx[k];
+    a.xy += x * s.ly[k];
+    a.xz += x * s.lz[k];
+    a.yy += y * s.ly[k];
+    a.yz += y * s.lz[k];
+    a.zz += z * s.lz[k];
+    bx += x * s.value[k];
+    by += y * s.value[k];
+    bz += z * s.value[k];
   }
   Fit fit;
   if (!invert(a, fit.a_inv))
     return fit;
-  fit.g = fit.a_inv * b;
-  fit.ok = fit.g[2] > 0.0f;
+  const Sym3& m = fit.a_inv;
+  fit.gx = m.xx * bx + m.xy * by + m.xz * bz;
+  fit.gy = m.xy * bx + m.yy * by + m.yz * bz;
+  fit.gz = m.xz * bx + m.yz * by + m.zz * bz;
+  fit.ok = fit.gz > 0.0f;
   return fit;
 }
 
@@ -82,23 +100,20 @@ Fit solve(const PixelSamples& s, const std::array<bool, kMaxLamps>& used) {
 // angle, else the one darkest relative to what the other lamps predict for it
 // (its leave-one-out prediction, so a shadowed lamp cannot hide by pulling the
 // fit toward itself) if that is below the ratio.
-int worst_lamp(const PixelSamples& s, const std::array<bool, kMaxLamps>& used, const Fit& fit,
-               const NormalParams& params) {
-  const float albedo = std::sqrt(fit.g.dot(fit.g));
+int worst_lamp(const PixelSamples& s, unsigned used, const Fit& fit, const NormalParams& params) {
+  const float grazing = static_cast<float>(params.min_cosine) * fit.albedo();
   int worst = -1;
   float worst_ratio = static_cast<float>(params.shadow_ratio);
   for (int k = 0; k < s.count; ++k) {
-    if (!used[k])
+    if (!has(used, k))
       continue;
-    const cv::Vec3f& l = s.direction[k];
-    const float predicted = l.dot(fit.g);
-    if (predicted <= static_cast<float>(params.min_cosine) * albedo)
+    const float predicted = fit.predict(s, k);
+    if (predicted <= grazing)
       return k;
-    const float leverage = l.dot(fit.a_inv * l);
+    const float leverage = fit.leverage(s, k);
     if (leverage > 0.99f)
       continue;  // no other lamps constrain this one
-    const float residual = s.value[k] - predicted;
-    const float predicted_by_others = s.value[k] - residual / (1.0f - leverage);
+    const float predicted_by_others = s.value[k] - (s.value[k] - predicted) / (1.0f - leverage);
     if (predicted_by_others <= 0.0f)
       continue;
     const float ratio = s.value[k] / predicted_by_others;
@@ -110,56 +125,54 @@ int worst_lamp(const PixelSamples& s, const std::array<bool, kMaxLamps>& used, c
   return worst;
 }
 
-std::array<bool, kMaxLamps> initial_selection(const PixelSamples& s, const NormalParams& params) {
+// Trusted lamps brighter than a fraction of the pixel's brightest.
+unsigned initial_selection(const PixelSamples& s, const NormalParams& params) {
   float brightest = 0.0f;
   for (int k = 0; k < s.count; ++k) {
-    if (s.usable[k])
+    if (has(s.usable, k))
       brightest = std::max(brightest, s.value[k]);
   }
-  std::array<bool, kMaxLamps> used{};
   const float floor = static_cast<float>(params.shadow_fraction) * brightest;
-  for (int k = 0; k < s.count; ++k)
-    used[k] = s.usable[k] && s.value[k] > floor;
+  unsigned used = 0;
+  for (int k = 0; k < s.count; ++k) {
+    if (has(s.usable, k) && s.value[k] > floor)
+      used |= 1u << k;
+  }
   return used;
-}
-
-int count(const std::array<bool, kMaxLamps>& used) {
-  int n = 0;
-  for (bool u : used)
-    n += u ? 1 : 0;
-  return n;
 }
 
 struct PixelResult {
   Fit fit;
-  std::array<bool, kMaxLamps> used{};
+  unsigned used = 0;
   float residual = 0.0f;
 };
+
+float relative_rms(const PixelSamples& s, unsigned used, const Fit& fit) {
+  float sum = 0.0f;
+  for (int k = 0; k < s.count; ++k) {
+    if (!has(used, k))
+      continue;
+    const float error = s.value[k] - fit.predict(s, k);
+    sum += error * error;
+  }
+  return std::sqrt(sum / static_cast<float>(std::popcount(used))) / fit.albedo();
+}
 
 PixelResult fit_pixel(const PixelSamples& s, const NormalParams& params) {
   PixelResult result;
   result.used = initial_selection(s, params);
-  while (count(result.used) >= params.min_lamps) {
+  while (std::popcount(result.used) >= params.min_lamps) {
     result.fit = solve(s, result.used);
     if (!result.fit.ok)
       return result;
     const int worst = worst_lamp(s, result.used, result.fit, params);
     if (worst < 0)
       break;
-    result.used[worst] = false;
+    result.used &= ~(1u << worst);
     result.fit.ok = false;
   }
-  if (!result.fit.ok)
-    return result;
-  double sum = 0.0;
-  for (int k = 0; k < s.count; ++k) {
-    if (!result.used[k])
-      continue;
-    const double error = s.value[k] - s.direction[k].dot(result.fit.g);
-    sum += error * error;
-  }
-  const double albedo = cv::norm(result.fit.g);
-  result.residual = static_cast<float>(std::sqrt(sum / count(result.used)) / albedo);
+  if (result.fit.ok)
+    result.residual = relative_rms(s, result.used, result.fit);
   return result;
 }
 
@@ -168,19 +181,39 @@ NormalMaps allocate(cv::Size size) {
           cv::Mat(size, CV_8UC1),  cv::Mat(size, CV_32FC1), cv::Mat(size, CV_8UC1)};
 }
 
-void store(const PixelResult& r, int row, int col, NormalMaps& out) {
-  uchar bits = 0;
-  for (int k = 0; k < kMaxLamps; ++k)
-    bits |= r.used[k] ? static_cast<uchar>(1u << k) : 0;
-  const bool ok = r.fit.ok;
-  const float albedo = ok ? static_cast<float>(cv::norm(r.fit.g)) : 0.0f;
-  out.normals.at<cv::Vec3f>(row, col) = ok ? r.fit.g / albedo : cv::Vec3f();
-  out.albedo.at<float>(row, col) = albedo;
-  out.lamps_used.at<uchar>(row, col) = ok ? static_cast<uchar>(count(r.used)) : 0;
-  out.lamp_bits.at<uchar>(row, col) = ok ? bits : 0;
-  out.residual.at<float>(row, col) = ok ? r.residual : 0.0f;
-  out.valid.at<uchar>(row, col) = ok ? 255 : 0;
-}
+// Output row pointers, so storing a pixel is a handful of writes.
+struct OutputRow {
+  cv::Vec3f* normals;
+  float* albedo;
+  uchar* lamps_used;
+  uchar* lamp_bits;
+  float* residual;
+  uchar* valid;
+
+  OutputRow(NormalMaps& out, int row)
+      : normals(out.normals.ptr<cv::Vec3f>(row)),
+        albedo(out.albedo.ptr<float>(row)),
+        lamps_used(out.lamps_used.ptr<uchar>(row)),
+        lamp_bits(out.lamp_bits.ptr<uchar>(row)),
+        residual(out.residual.ptr<float>(row)),
+        valid(out.valid.ptr<uchar>(row)) {}
+
+  void store(int col, const PixelResult& r) const {
+    if (!r.fit.ok) {
+      normals[col] = cv::Vec3f();
+      albedo[col] = residual[col] = 0.0f;
+      lamps_used[col] = lamp_bits[col] = valid[col] = 0;
+      return;
+    }
+    const float rho = r.fit.albedo();
+    normals[col] = cv::Vec3f(r.fit.gx / rho, r.fit.gy / rho, r.fit.gz / rho);
+    albedo[col] = rho;
+    lamps_used[col] = static_cast<uchar>(std::popcount(r.used));
+    lamp_bits[col] = static_cast<uchar>(r.used);
+    residual[col] = r.residual;
+    valid[col] = 255;
+  }
+};
 
 void check_inputs(const std::vector<CorrectedImage>& images, const std::vector<cv::Vec3d>& lamps) {
   if (images.size() != lamps.size() || images.size() < 3 || images.size() > kMaxLamps) {
@@ -190,6 +223,22 @@ void check_inputs(const std::vector<CorrectedImage>& images, const std::vector<c
     if (image.value.size() != images.front().value.size()) {
       throw std::invalid_argument("corrected images differ in size");
     }
+  }
+}
+
+void gather(const std::vector<cv::Vec3d>& lamps_mm, const cv::Point2d& p,
+            const std::array<const float*, kMaxLamps>& value,
+            const std::array<const uchar*, kMaxLamps>& valid, int col, PixelSamples& s) {
+  s.usable = 0;
+  for (int k = 0; k < s.count; ++k) {
+    const cv::Vec3f l =
+        lamp_ray(lamps_mm[k], static_cast<float>(p.x), static_cast<float>(p.y)).direction;
+    s.lx[k] = l[0];
+    s.ly[k] = l[1];
+    s.lz[k] = l[2];
+    s.value[k] = value[k][col];
+    if (valid[k][col] != 0)
+      s.usable |= 1u << k;
   }
 }
 
@@ -211,15 +260,10 @@ NormalMaps estimate_normals(const std::vector<CorrectedImage>& images,
         value[k] = images[k].value.ptr<float>(row);
         valid[k] = images[k].valid.ptr<uchar>(row);
       }
+      const OutputRow out_row(out, row);
       for (int col = 0; col < size.width; ++col) {
-        const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
-        for (int k = 0; k < s.count; ++k) {
-          s.direction[k] =
-              lamp_ray(lamps_mm[k], static_cast<float>(p.x), static_cast<float>(p.y)).direction;
-          s.value[k] = value[k][col];
-          s.usable[k] = valid[k][col] != 0;
-        }
-        store(fit_pixel(s, params), row, col, out);
+        gather(lamps_mm, pixel_to_world(px_to_mm, col, row), value, valid, col, s);
+        out_row.store(col, fit_pixel(s, params));
       }
     }
   });

@@ -77,6 +77,15 @@ SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& 
   return out;
 }
 
+SimBackends make_sim_backends(const config::RigConfig& rig, const SimRigOverrides& overrides) {
+  const SimRig params = sim_rig_from_config(rig, overrides);
+  SimBackends backends;
+  backends.bench = std::make_shared<sim::SimBench>(params.bench);
+  backends.relays = std::make_unique<sim::SimRelayBank>(params.relays, backends.bench);
+  backends.camera = std::make_unique<sim::SimCamera>(backends.bench, params.camera);
+  return backends;
+}
+
 config::RigConfig default_sim_rig_config() {
   config::RigConfig rig;
   rig.name = "standard simulated bench";

@@ -69,6 +69,23 @@ TEST(SimRig, RelayWiringFollowsTheLampsChannels) {
   EXPECT_EQ(rig.relays.lamp_of_channel[7], 0);
 }
 
+TEST(SimRig, BackendsAreWiredTogether) {
+  config::RigConfig config = default_sim_rig_config();
+  SimRigOverrides overrides;
+  overrides.size = cv::Size(160, 120);
+  overrides.noise = config::NoiseLevel::None;
+  SimBackends sim = make_sim_backends(config, overrides);
+  sim.camera->open();
+  sim.bench->place(sim::Target::WhiteReference);
+  const double dark = cv::mean(sim.camera->capture(std::chrono::seconds(1)).image)[0];
+  sim.relays->set(3, true);
+  EXPECT_TRUE(sim.bench->lamps_lit()[3]);
+  const double lit = cv::mean(sim.camera->capture(std::chrono::seconds(1)).image)[0];
+  EXPECT_LT(dark, 1.0);
+  EXPECT_GT(lit, 0.25 * 65535);
+  EXPECT_EQ(sim.relays->describe(), "sim relay bank (8 channels)");
+}
+
 TEST(SimRig, RefusesARealCamera) {
   config::RigConfig config = default_sim_rig_config();
   config.camera.backend = "v4l2";

@@ -6,6 +6,7 @@
 // session of the same rig and seed get the same images.
 
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -39,6 +40,16 @@ struct SimRig {
 // what load_scene throws for an unknown scene. With noise None the bench is
 // ideal: no sensor noise (16 bit), balanced bulbs, no stray light.
 SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& overrides = {});
+
+// The sim backends of a rig, wired together: the relays light the bench's lamps,
+// the camera looks at the bench, the test (or the operator prompts) place targets.
+struct SimBackends {
+  std::shared_ptr<sim::SimBench> bench;
+  std::unique_ptr<sim::SimRelayBank> relays;
+  std::unique_ptr<sim::SimCamera> camera;
+};
+
+SimBackends make_sim_backends(const config::RigConfig& rig, const SimRigOverrides& overrides = {});
 
 // The standard simulated rig (lamps of DESIGN.md, the config's sim defaults).
 config::RigConfig default_sim_rig_config();

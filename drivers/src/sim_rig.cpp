@@ -68,6 +68,7 @@ SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& 
   out.bench.render.lamps = sim::with_imbalance(
       lamps_of(rig), realistic ? block->lamp_imbalance : 0.0, kSimImbalanceSeed);
   out.bench.render.optics.stray_light = realistic ? block->stray_light : 0.0;
+  out.bench.render.optics.interreflection = realistic ? 1.0 : 0.0;
   out.bench.scene = sim::load_scene(overrides.scene.value_or(block->scene));
   out.camera.sensor = sensor_of(rig.camera, *block, realistic);
   out.camera.seed = overrides.seed.value_or(block->seed);

@@ -34,6 +34,7 @@ TEST(SimRig, MapsTheSimBlocksOfTheConfig) {
   }
   EXPECT_GT(spread, 0.01) << "realistic bulbs are unbalanced";
   EXPECT_EQ(rig.bench.render.optics.stray_light, 0.02);
+  EXPECT_EQ(rig.bench.render.optics.interreflection, 1.0);
   EXPECT_EQ(rig.camera.sensor.bit_depth, 12);
   EXPECT_TRUE(rig.camera.sensor.shot_noise);
   EXPECT_EQ(rig.camera.latency, std::chrono::milliseconds(30));
@@ -54,6 +55,7 @@ TEST(SimRig, NoNoiseMeansAnIdealBench) {
     EXPECT_EQ(lamp.intensity, 1.0);
   }
   EXPECT_EQ(rig.bench.render.optics.stray_light, 0.0);
+  EXPECT_EQ(rig.bench.render.optics.interreflection, 0.0);
   EXPECT_EQ(rig.camera.sensor.bit_depth, 16);
   EXPECT_FALSE(rig.camera.sensor.shot_noise);
   EXPECT_EQ(rig.bench.render.camera.width, 320);

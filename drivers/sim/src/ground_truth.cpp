@@ -1,5 +1,6 @@
 #include "horizon/sim/ground_truth.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -33,7 +34,11 @@ GroundTruth ground_truth(const Renderer& renderer) {
 double horizon_elevation_deg(const HeightField& field, cv::Point2d point_mm, double azimuth_deg) {
   const double a = azimuth_deg * std::numbers::pi / 180.0;
   const double h0 = field.height_at(point_mm.x, point_mm.y);
-  const double tan_h = detail::horizon_tan(field, point_mm, h0, {std::sin(a), std::cos(a)});
+  const cv::Vec2d dir(std::sin(a), std::cos(a));
+  // The t -> 0 limit is the tangent plane's rise, as in the swept maps.
+  const cv::Vec3f n = field.normal_at(point_mm.x, point_mm.y);
+  const double rise = -(n[0] * dir[0] + n[1] * dir[1]) / std::max(static_cast<double>(n[2]), 1e-6);
+  const double tan_h = std::max(detail::horizon_tan(field, point_mm, h0, dir), rise);
   return std::atan(tan_h) * 180.0 / std::numbers::pi;
 }
 

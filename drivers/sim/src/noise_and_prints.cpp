@@ -29,7 +29,6 @@ cv::Mat noise_lattice(const Noise& noise, cv::Size size) {
   cv::Mat lattice(size, CV_32FC1);
   cv::RNG rng(noise.seed);
   rng.fill(lattice, cv::RNG::NORMAL, 0.0, 1.0);
-  cv::GaussianBlur(lattice, lattice, cv::Size(0, 0), 1.0);
   return lattice;
 }
 

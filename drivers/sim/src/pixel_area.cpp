@@ -10,7 +10,7 @@ namespace horizon::sim::detail {
 namespace {
 
 // Pixels whose 3 x 3 neighbourhood holds more than one light state, or a jump
-// in height of more than a pixel's size.
+// in height no slope under about 56 degrees makes (3 pixels' size over 2 pixels).
 cv::Mat edge_pixels(const LampShading& shading, const SurfaceView& surface, double jump_mm) {
   const cv::Mat state = shading.cast / 255 + shading.attached / 255 * 2;
   const cv::Mat box = cv::Mat::ones(3, 3, CV_8U);
@@ -44,7 +44,7 @@ float pixel_mean(const HeightField& field, const PinholeCamera& camera, const Si
 
 void integrate_edges(const HeightField& field, const PinholeCamera& camera,
                      const SurfaceView& surface, const SimLamp& lamp, LampShading& shading) {
-  const cv::Mat edges = edge_pixels(shading, surface, camera.pixel_mm(0.0));
+  const cv::Mat edges = edge_pixels(shading, surface, 3.0 * camera.pixel_mm(0.0));
   cv::parallel_for_(cv::Range(0, edges.rows), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       const std::uint8_t* edge = edges.ptr<std::uint8_t>(row);

@@ -46,8 +46,11 @@ Scene plaster() {
   Scene scene{"plaster", kPresetExtent, 0.85, {}, {}, {}};
   // The plaster runs beyond the view, as a wall does: no edge in sight.
   const cv::Rect2d area = centred({520.0, 400.0});
-  scene.solids.push_back({Noise{area, 0.8, 14.0, 11}, Combine::Add, {}});
-  scene.solids.push_back({Noise{area, 0.25, 5.0, 12}, Combine::Add, {}});
+  // Steep enough that the 45-degree lamps cast shadows (about 1.4 % of the view),
+  // no rougher: interreflection in the hollows already biases photometric
+  // stereo by about 1.8 degrees (docs/sim.md).
+  scene.solids.push_back({Noise{area, 1.2, 12.0, 11}, Combine::Add, {}});
+  scene.solids.push_back({Noise{area, 0.4, 4.0, 12}, Combine::Add, {}});
   scene.solids.push_back({Bump{{{-60.0, 40.0}, 0.0}, 3.0, 7.0}, Combine::Add, {}});
   scene.solids.push_back({Bump{{{70.0, -30.0}, 0.0}, 2.5, 5.0}, Combine::Add, {}});
   scene.solids.push_back({Bump{{{10.0, -70.0}, 0.0}, -2.0, 6.0}, Combine::Add, {}});

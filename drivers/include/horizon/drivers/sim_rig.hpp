@@ -38,7 +38,8 @@ struct SimRig {
 
 // Throws std::invalid_argument when the rig's camera is not the sim backend, and
 // what load_scene throws for an unknown scene. With noise None the bench is
-// ideal: no sensor noise (16 bit), balanced bulbs, no stray light.
+// ideal, the paper's model: no sensor noise (16 bit), balanced bulbs, only
+// direct light (no stray light, no interreflection).
 SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& overrides = {});
 
 // The sim backends of a rig, wired together: the relays light the bench's lamps,

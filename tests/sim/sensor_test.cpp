@@ -63,6 +63,47 @@ TEST_F(SensorTest, DifferentSeedChangesTheNoiseOnly) {
   EXPECT_NEAR(cv::mean(a)[0], cv::mean(clean)[0], 1e-3);
 }
 
+// Fixed-pattern noise belongs to the sensor: the same in every frame and for
+// every noise seed, of the configured size, and gone from a ratio of two images.
+TEST_F(SensorTest, FixedPatternIsTheSameInEveryFrame) {
+  SensorParams sensor = sensor_preset(NoisePreset::None);
+  sensor.prnu = 0.01;
+  const cv::Mat& radiance = renderer().radiance(0);
+  const cv::Mat a = as_double(expose(radiance, Exposure{}, sensor, 1, 0).image);
+  const cv::Mat b = as_double(expose(radiance, Exposure{}, sensor, 2, 9).image);
+  const cv::Mat clean =
+      as_double(expose(radiance, Exposure{}, sensor_preset(NoisePreset::None), 1, 0).image);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  cv::Mat relative;
+  cv::divide(a - clean, clean, relative);
+  cv::Scalar mean, spread;
+  cv::meanStdDev(relative, mean, spread, clean > 0.05);
+  EXPECT_NEAR(spread[0], 0.01, 0.001);
+  const cv::Mat half = as_double(expose(radiance, Exposure{10000.0, 1.0}, sensor, 3, 0).image);
+  cv::Mat ratio;
+  cv::divide(half, a, ratio);
+  cv::meanStdDev(ratio, mean, spread, clean > 0.05);
+  EXPECT_LT(spread[0], 2e-4) << "the pattern cancels in a ratio";
+  sensor.pattern_seed = 2;
+  EXPECT_GT(cv::norm(a, as_double(expose(radiance, Exposure{}, sensor, 1, 0).image), cv::NORM_INF),
+            0.0);
+}
+
+TEST_F(SensorTest, DarkFrameShowsReadNoiseAndDsnu) {
+  const SensorParams sensor = sensor_preset(NoisePreset::Realistic);
+  const cv::Mat dark = cv::Mat::zeros(240, 320, CV_32FC1);
+  SensorParams with_pedestal = sensor;
+  with_pedestal.black_level = 0.02;  // keeps the noise off the clip at zero
+  with_pedestal.bit_depth = 16;
+  const cv::Mat frame = as_double(expose(dark, Exposure{}, with_pedestal, 1, 0).image);
+  cv::Scalar mean, spread;
+  cv::meanStdDev(frame, mean, spread);
+  const double expected =
+      std::hypot(sensor.read_noise_electrons, sensor.dsnu_electrons) / sensor.full_well_electrons;
+  EXPECT_NEAR(mean[0], 0.02, 1e-5);
+  EXPECT_NEAR(spread[0] / expected, 1.0, 0.05);
+}
+
 TEST_F(SensorTest, TwoLampsGiveTheSumOfSingleLampImages) {
   const SensorParams sensor = sensor_preset(NoisePreset::None);
   std::vector<bool> both(8, false);

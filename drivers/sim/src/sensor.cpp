@@ -17,9 +17,24 @@ struct PixelModel {
   double max_code;
 };
 
-// Charge in electrons with shot and read noise, back in fractions of full scale.
-double add_noise(double signal, const SensorParams& sensor, cv::RNG& rng) {
-  const double electrons = signal * sensor.full_well_electrons;
+// A fixed value in [-sqrt(3), sqrt(3)] (unit variance) per pixel and pattern.
+double pattern_at(std::uint64_t seed, int row, int col) {
+  const std::uint64_t bits =
+      mix_seed(seed, (static_cast<std::uint64_t>(row) << 32) | static_cast<std::uint32_t>(col));
+  const double unit = static_cast<double>(bits >> 11) / static_cast<double>(1ULL << 53);
+  return (2.0 * unit - 1.0) * std::sqrt(3.0);
+}
+
+// Charge in electrons with fixed-pattern, shot and read noise, back in fractions
+// of full scale.
+double add_noise(double signal, const SensorParams& sensor, cv::RNG& rng, int row, int col) {
+  double electrons = signal * sensor.full_well_electrons;
+  if (sensor.prnu > 0.0) {
+    electrons *= 1.0 + sensor.prnu * pattern_at(sensor.pattern_seed, row, col);
+  }
+  if (sensor.dsnu_electrons > 0.0) {
+    electrons += sensor.dsnu_electrons * pattern_at(sensor.pattern_seed + 1, row, col);
+  }
   double noisy = electrons;
   if (sensor.shot_noise && electrons > 0.0) {
     // Gaussian with Poisson variance: counts here are in the hundreds or more.
@@ -44,13 +59,14 @@ void check(const SensorParams& sensor) {
 namespace {
 
 // One row through the sensor chain; returns how many of its pixels saturated.
-int expose_row(const float* radiance, std::uint16_t* out, int cols, const PixelModel& model,
-               cv::RNG& rng) {
+int expose_row(const float* radiance, std::uint16_t* out, int row, int cols,
+               const PixelModel& model, cv::RNG& rng) {
   const SensorParams& sensor = model.sensor;
   int saturated = 0;
   for (int col = 0; col < cols; ++col) {
     const double signal = radiance[col] * model.signal_per_radiance;
-    const double linear = add_noise(signal, sensor, rng) * model.gain + sensor.black_level;
+    const double linear =
+        add_noise(signal, sensor, rng, row, col) * model.gain + sensor.black_level;
     const double code = std::round(encode_response(linear, sensor) * model.max_code);
     saturated += code >= model.max_code ? 1 : 0;
     out[col] = static_cast<std::uint16_t>(std::lround(code / model.max_code * 65535.0));
@@ -72,6 +88,8 @@ SensorParams sensor_preset(NoisePreset preset) {
   if (preset == NoisePreset::Realistic) {
     sensor.shot_noise = true;
     sensor.read_noise_electrons = 4.0;
+    sensor.prnu = 0.005;
+    sensor.dsnu_electrons = 2.0;
     sensor.bit_depth = 12;
   }
   return sensor;
@@ -118,7 +136,7 @@ ExposedFrame expose(const cv::Mat& radiance, const Exposure& exposure, const Sen
     for (int row = rows.start; row < rows.end; ++row) {
       cv::RNG rng(mix_seed(stream_seed, static_cast<std::uint64_t>(row)));
       rows_saturated += expose_row(radiance.ptr<float>(row), frame.image.ptr<std::uint16_t>(row),
-                                   radiance.cols, model, rng);
+                                   row, radiance.cols, model, rng);
     }
     saturated += rows_saturated;
   });

@@ -28,11 +28,19 @@ struct SensorParams {
   ResponseCurve response = ResponseCurve::Linear;
   double gamma = 2.2;        // when response == Gamma: output = linear^(1/gamma)
   double black_level = 0.0;  // pedestal in linear output units (fraction of full scale)
+  // Fixed-pattern noise, the same in every frame of one sensor: pixel response
+  // non-uniformity (relative RMS gain spread) and dark signal non-uniformity
+  // (RMS offset in electrons). The reference correction and the dark frame
+  // remove them, as on a real bench.
+  double prnu = 0.0;
+  double dsnu_electrons = 0.0;
+  std::uint64_t pattern_seed = 1;  // which sensor: not the noise seed
 };
 
 enum class NoisePreset { None, Realistic };
 
-// None: noise-free, 16 bit. Realistic: shot noise, 4 e- read noise, 12 bit.
+// None: noise-free, 16 bit. Realistic: shot noise, 4 e- read noise, 0.5 % PRNU,
+// 2 e- DSNU, 12 bit.
 SensorParams sensor_preset(NoisePreset preset);
 
 struct ExposedFrame {

@@ -179,6 +179,10 @@ int run_synth(const SynthOptions& options) {
   const config::RigConfig config = options.config.empty() ? drivers::default_sim_rig_config()
                                                           : config::load_rig_config(options.config);
   const drivers::SimRig rig = synth_rig(config, options);
+  if (!sim::scene_fits_view(rig.bench.scene, rig.bench.render.camera)) {
+    std::cerr << "synth: warning: scene '" << rig.bench.scene.name
+              << "' is larger than the camera's view; part of it will not be seen\n";
+  }
   sim::SimBench bench(rig.bench);
   const sim::SyntheticSession session =
       sim::render_session(bench, rig.exposure, rig.camera.sensor, rig.camera.seed, report_progress);

@@ -48,9 +48,9 @@ struct SurfaceView {
 
 // Per lamp, the direct light's visibility at each pixel.
 struct LampShading {
-  cv::Mat irradiance;  // CV_32FC1, direct, 0 where shadowed
-  cv::Mat cast;        // CV_8UC1, 255 where another part of the surface blocks the lamp
-  cv::Mat attached;    // CV_8UC1, 255 where the surface faces away (n . l <= 0)
+  cv::Mat irradiance;  // CV_32FC1, direct, 0 where shadowed, averaged over the pixel at edges
+  cv::Mat cast;        // CV_8UC1, 255 where the surface blocks the lamp (pixel centre)
+  cv::Mat attached;    // CV_8UC1, 255 where the surface faces away, n . l <= 0 (pixel centre)
 };
 
 class Renderer {

@@ -11,10 +11,7 @@ namespace {
 
 // The lens's fall-off toward the corners (cos^4 of the angle off the axis).
 cv::Mat vignetting_of(const PinholeCamera& camera, double strength) {
-  cv::Mat factor(camera.height, camera.width, CV_32FC1, cv::Scalar(1.0));
-  if (strength <= 0.0) {
-    return factor;
-  }
+  cv::Mat factor(camera.height, camera.width, CV_32FC1);
   for (int row = 0; row < camera.height; ++row) {
     for (int col = 0; col < camera.width; ++col) {
       const cv::Vec3d ray = camera.ray(col, row);
@@ -88,7 +85,11 @@ cv::Mat Renderer::render_lit(const SimLamp& lamp, const LampShading& lit) const 
     cv::Mat hidden = 1.0 - surface_.sky_view;
     incident += optics.interreflection * hidden.mul(neighbourhood);
   }
-  return albedo.mul(incident).mul(vignetting_of(setup_.camera, optics.vignetting));
+  cv::Mat radiance = albedo.mul(incident);
+  if (optics.vignetting > 0.0) {
+    radiance = radiance.mul(vignetting_of(setup_.camera, optics.vignetting));
+  }
+  return radiance;
 }
 
 LampShading Renderer::shade(const SimLamp& lamp) const {

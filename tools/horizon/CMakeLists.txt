@@ -2,5 +2,6 @@
 file(GLOB HORIZON_CLI_SOURCES CONFIGURE_DEPENDS *.cpp)
 add_executable(horizon ${HORIZON_CLI_SOURCES})
 target_link_libraries(horizon PRIVATE
-  horizon_common horizon_config horizon_pipeline horizon_drivers CLI11::CLI11 horizon_warnings)
+  horizon_common horizon_config horizon_pipeline horizon_drivers horizon_tools CLI11::CLI11
+  horizon_warnings)
 install(TARGETS horizon RUNTIME DESTINATION bin)

@@ -1,0 +1,8 @@
+# horizon_tools: what the offline commands share and tests reuse (synthetic
+# sessions on the simulated bench, with their ground truth).
+file(GLOB HORIZON_TOOLS_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(horizon_tools ${HORIZON_TOOLS_SOURCES})
+target_include_directories(horizon_tools PUBLIC include)
+target_link_libraries(horizon_tools
+  PUBLIC horizon_config horizon_drivers horizon_pipeline horizon_sim
+  PRIVATE opencv_imgcodecs horizon_warnings)

@@ -1,0 +1,43 @@
+#pragma once
+
+// A capture session rendered on the simulated bench, as the pipeline reads it,
+// with the bench's exact answer beside it. `horizon synth` writes it to disk;
+// the pipeline's quality tests and `horizon eval` use it in memory.
+
+#include <filesystem>
+#include <string>
+
+#include "horizon/config/rig_config.hpp"
+#include "horizon/drivers/sim_rig.hpp"
+#include "horizon/pipeline/io/maps.hpp"
+#include "horizon/pipeline/io/session.hpp"
+#include "horizon/sim/ground_truth.hpp"
+#include "horizon/sim/session_render.hpp"
+
+namespace horizon::tools {
+
+struct SyntheticCapture {
+  drivers::SimRig rig;
+  pipeline::Session session;  // manifest and images; folder empty until written
+  sim::GroundTruth truth;
+};
+
+// Renders white references, checkerboard, targets and dark frame of the rig's
+// scene (or the overrides'), and the ground truth of the scene.
+SyntheticCapture synthesize(const config::RigConfig& rig,
+                            const drivers::SimRigOverrides& overrides = {},
+                            const sim::SessionProgress& progress = {});
+
+// The session.json contents for a synthetic session of this rig.
+pipeline::SessionManifest synthetic_manifest(const drivers::SimRig& rig,
+                                             const config::CameraConfig& camera);
+
+// The ground truth as a maps folder (DESIGN.md format), for file-to-file comparison.
+pipeline::Maps truth_maps(const sim::GroundTruth& truth, const std::string& session_id,
+                          const std::string& session_sha256);
+
+// Writes the session folder and its ground truth in FOLDER/ground-truth/ (with
+// the height and the true shadow masks per lamp beyond the maps format).
+void write_synthetic_capture(const std::filesystem::path& folder, SyntheticCapture& capture);
+
+}  // namespace horizon::tools

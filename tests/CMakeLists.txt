@@ -1,19 +1,30 @@
 include(GoogleTest)
 
+# The image size of the quality measurements: the standard rig's 1600x1200
+# (a smaller one makes the bench's features only a few pixels wide).
+set(HORIZON_QUALITY_WIDTH 1600 CACHE STRING "width of the quality tests' images")
+set(HORIZON_QUALITY_HEIGHT 1200 CACHE STRING "height of the quality tests' images")
+
 # One test executable per part: every *.cpp in tests/<dir>/ goes into it.
+#   horizon_test_suite(NAME DIR [LABEL label] LIBS...)
 function(horizon_test_suite name dir)
+  cmake_parse_arguments(SUITE "" "LABEL" "" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
     return()
   endif()
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
-                                        horizon_warnings)
+  target_link_libraries(${name} PRIVATE ${SUITE_UNPARSED_ARGUMENTS} GTest::gtest GTest::gmock
+                                        GTest::gtest_main horizon_warnings)
   target_compile_definitions(${name} PRIVATE
     HORIZON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HORIZON_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(labels unit)
+  if(SUITE_LABEL)
+    set(labels ${SUITE_LABEL})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 600)
+                       PROPERTIES TIMEOUT 600 LABELS "${labels}")
 endfunction()
 
 # Closed-form test scenes for the pipeline, shared by its tests and benchmarks.
@@ -31,6 +42,11 @@ if(TARGET horizon_sim)
   target_link_libraries(horizon_sim_tests PRIVATE opencv_calib3d opencv_imgcodecs)
 endif()
 horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
+# The pipeline measured against the simulated bench's ground truth, at the
+# rig's full image size (label "quality"; see CMakePresets.json for the asan run).
+horizon_test_suite(horizon_quality_tests quality LABEL quality horizon_tools)
+target_compile_definitions(horizon_quality_tests PRIVATE
+  HORIZON_QUALITY_WIDTH=${HORIZON_QUALITY_WIDTH} HORIZON_QUALITY_HEIGHT=${HORIZON_QUALITY_HEIGHT})
 
 # Whole-tree checks and command-line tests, run as scripts.
 add_test(NAME dependencies_match_find_calls

@@ -80,16 +80,21 @@ pipeline::SessionManifest synthetic_manifest(const drivers::SimRig& rig,
   return manifest;
 }
 
-SyntheticCapture synthesize(const config::RigConfig& rig, const drivers::SimRigOverrides& overrides,
+SyntheticCapture synthesize(const drivers::SimRig& rig, const config::CameraConfig& camera,
                             const sim::SessionProgress& progress) {
-  SyntheticCapture capture{drivers::sim_rig_from_config(rig, overrides), {}, {}};
-  sim::SimBench bench(capture.rig.bench);
-  const sim::SyntheticSession rendered = sim::render_session(
-      bench, capture.rig.exposure, capture.rig.camera.sensor, capture.rig.camera.seed, progress);
-  capture.session.manifest = synthetic_manifest(capture.rig, rig.camera);
+  SyntheticCapture capture{rig, {}, {}};
+  sim::SimBench bench(rig.bench);
+  const sim::SyntheticSession rendered =
+      sim::render_session(bench, rig.exposure, rig.camera.sensor, rig.camera.seed, progress);
+  capture.session.manifest = synthetic_manifest(rig, camera);
   capture.session.images = images_of(rendered);
   capture.truth = sim::ground_truth(*bench.renderer(sim::Target::Scene));
   return capture;
+}
+
+SyntheticCapture synthesize(const config::RigConfig& rig, const drivers::SimRigOverrides& overrides,
+                            const sim::SessionProgress& progress) {
+  return synthesize(drivers::sim_rig_from_config(rig, overrides), rig.camera, progress);
 }
 
 pipeline::Maps truth_maps(const sim::GroundTruth& truth, const std::string& session_id,

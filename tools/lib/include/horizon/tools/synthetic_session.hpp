@@ -28,6 +28,11 @@ SyntheticCapture synthesize(const config::RigConfig& rig,
                             const drivers::SimRigOverrides& overrides = {},
                             const sim::SessionProgress& progress = {});
 
+// The same for a sim rig already mapped from a config (a test may change its
+// scene or optics first); `camera` supplies the session's response and black level.
+SyntheticCapture synthesize(const drivers::SimRig& rig, const config::CameraConfig& camera,
+                            const sim::SessionProgress& progress = {});
+
 // The session.json contents for a synthetic session of this rig.
 pipeline::SessionManifest synthetic_manifest(const drivers::SimRig& rig,
                                              const config::CameraConfig& camera);

@@ -69,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, NormalsOnTheBench,
                                          Case{"grooves", config::NoiseLevel::Realistic}),
                          case_name);
 
-// tall-boxes stands on a printed checkerboard (albedo 0.1 / 0.85): the
+// tall-boxes stands on a printed checkerboard (albedo 0.15 / 0.8): the
 // normals must not show the print, so their error may differ from the same
 // boxes on plain paper by at most 0.5 degrees.
 TEST(NormalsOnThePrint, DoNotShowThePrintedPattern) {

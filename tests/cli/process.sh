@@ -73,4 +73,13 @@ run 1 process "$work/bad" --out "$work/bad-maps"
 expect_line "lamp E: the white reference is black"
 no_maps_left "$work/bad-maps"
 
-echo "process: 5 passed, 0 failed"
+echo "every preset goes through synth and process"
+for scene in small-objects plaster tall-boxes grooves white-reference checkerboard; do
+  run 0 synth --scene "$scene" --out "$work/$scene" --size 320x240 --seed 4
+  run 0 process "$work/$scene" --out "$work/$scene-maps"
+  run 0 inspect "$work/$scene-maps"
+  expect_line "sound maps folder"
+  expect_line "size      320x240 px"
+done
+
+echo "process: 6 passed, 0 failed"

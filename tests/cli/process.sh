@@ -9,21 +9,8 @@ horizon=${1:?usage: process.sh HORIZON_BINARY SOURCE_DIR}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-fail() {
-  echo "--- output of the last command:" >&2
-  cat "$work/out" >&2
-  echo "FAIL: $*" >&2
-  exit 1
-}
-
-run() {  # run STATUS ARGS...: expects exit STATUS, keeps stdout+stderr in $work/out
-  local expected=$1 status=0
-  shift
-  "$horizon" "$@" >"$work/out" 2>&1 || status=$?
-  [ "$status" -eq "$expected" ] || fail "horizon $* exited $status, expected $expected"
-}
-
-expect_line() { grep -qF -- "$1" "$work/out" || fail "no line containing: $1"; }
+# shellcheck source=lib/run.bash
+source "$(dirname "$0")/lib/run.bash"
 
 no_maps_left() {  # no_maps_left FOLDER: neither the folder nor a staging copy exists
   [ ! -e "$1" ] || fail "$1 was written although processing failed"

@@ -8,24 +8,8 @@ source_dir=${2:?usage: synth.sh HORIZON_BINARY SOURCE_DIR}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-fail() {
-  echo "--- output of the last command:" >&2
-  cat "$work/out" >&2
-  echo "FAIL: $*" >&2
-  exit 1
-}
-
-# run STATUS ARGS...: runs horizon ARGS, expects exit STATUS, keeps the output.
-run() {
-  local expected=$1 status=0
-  shift
-  "$horizon" "$@" >"$work/out" 2>&1 || status=$?
-  [ "$status" -eq "$expected" ] || fail "horizon $* exited $status, expected $expected"
-}
-
-expect_line() {
-  grep -qF -- "$1" "$work/out" || fail "no line containing: $1"
-}
+# shellcheck source=lib/run.bash
+source "$(dirname "$0")/lib/run.bash"
 
 for scene in small-objects plaster tall-boxes grooves white-reference checkerboard; do
   echo "synth $scene"

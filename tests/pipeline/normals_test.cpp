@@ -28,8 +28,8 @@ struct Captured {
   AnalyticScene scene;
 };
 
-Captured capture(cv::Size size) {
-  Captured c{{}, lamp_positions(), test_homography(size), {}};
+Captured capture(cv::Size size, double mm_per_px = 0.1) {
+  Captured c{{}, lamp_positions(), test_homography(size, mm_per_px), {}};
   c.scene = testing::bump_scene(size, c.h);
   const AnalyticScene white = testing::flat_white_scene(size);
   for (const auto& lamp : c.lamps) {
@@ -143,16 +143,7 @@ double error_at(const NormalMaps& maps, const AnalyticScene& scene, int row, int
 TEST(PhotometricStereo, PerPixelLampDirectionsBeatOneDirectionPerImage) {
   // 0.5 mm per pixel: the image spans 80 x 60 mm, so its corners see the
   // lamps (about 700 mm away) from directions several degrees apart.
-  const cv::Size size(160, 120);
-  Captured c{{}, lamp_positions(), test_homography(size, 0.5), {}};
-  c.scene = testing::bump_scene(size, c.h);
-  const AnalyticScene white = testing::flat_white_scene(size);
-  for (const auto& lamp : c.lamps) {
-    const cv::Mat target_image = testing::render(c.scene, lamp, c.h);
-    const cv::Mat white_image = testing::render(white, lamp, c.h);
-    c.corrected.push_back(
-        correct_with_reference({target_image, white_image}, cv::Mat(), {}, lamp, c.h));
-  }
+  const Captured c = capture({160, 120}, 0.5);
   const NormalMaps per_pixel = estimate_normals(c.corrected, c.lamps, c.h);
   const NormalMaps directional = estimate_normals(c.corrected, as_directional(c.lamps), c.h);
   const double corner_per_pixel = error_at(per_pixel, c.scene, 0, 0);

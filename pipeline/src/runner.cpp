@@ -1,12 +1,13 @@
 #include "horizon/pipeline/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
+#include "horizon/pipeline/io/directions.hpp"
+
 namespace horizon::pipeline {
 namespace {
-
-constexpr std::array<const char*, 8> kLampOrder{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
 
 class StageClock {
  public:
@@ -67,17 +68,16 @@ const cv::Mat& lamp_image(const std::map<std::string, cv::Mat>& images, const st
 }
 
 void collect_lamps(const Session& session, PipelineResult& result) {
-  for (const char* name : kLampOrder) {
-    bool found = false;
-    for (const SessionLamp& lamp : session.manifest.lamps) {
-      if (lamp.name != name)
-        continue;
-      result.lamp_names.emplace_back(name);
-      result.lamp_positions_mm.push_back(lamp.position_mm);
-      found = true;
-    }
-    if (!found)
-      throw PipelineError(std::string("session.json has no lamp ") + name);
+  const auto& lamps = session.manifest.lamps;
+  for (const StandardDirection& direction : kStandardDirections) {
+    const std::string name(direction.name);
+    const auto lamp = std::find_if(lamps.begin(), lamps.end(), [&](const SessionLamp& candidate) {
+      return candidate.name == name;
+    });
+    if (lamp == lamps.end())
+      throw PipelineError("session.json has no lamp " + name);
+    result.lamp_names.push_back(name);
+    result.lamp_positions_mm.push_back(lamp->position_mm);
   }
 }
 

@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/io/directions.hpp"
 
 namespace horizon::pipeline::testing {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::array<const char*, 8> kNames{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
 
 cv::Vec3f bump_normal(const cv::Point2d& p) {
   const double radius = 6.0, centre_below = 3.0;
@@ -121,10 +121,10 @@ Session bump_session(cv::Size size, double mm_per_px, bool with_checkerboard) {
   const AnalyticScene white = flat_white_scene(size);
   const std::vector<cv::Vec3d> lamps = lamp_positions();
   for (size_t k = 0; k < lamps.size(); ++k) {
-    session.manifest.lamps.push_back({kNames[k], lamps[k]});
+    session.manifest.lamps.push_back({kStandardDirections[k].name, lamps[k]});
     // The white reference peaks near 0.5 of full scale, as an exposure would be set.
-    session.images.white[kNames[k]] = render(white, lamps[k], h);
-    session.images.target[kNames[k]] = render(scene, lamps[k], h);
+    session.images.white[kStandardDirections[k].name] = render(white, lamps[k], h);
+    session.images.target[kStandardDirections[k].name] = render(scene, lamps[k], h);
   }
   return session;
 }

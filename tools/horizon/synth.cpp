@@ -73,10 +73,6 @@ drivers::SimRigOverrides overrides_of(const SynthOptions& options) {
   return overrides;
 }
 
-drivers::SimRig synth_rig(const config::RigConfig& rig, const SynthOptions& options) {
-  return drivers::sim_rig_from_config(rig, overrides_of(options));
-}
-
 void report_progress(const std::string& image, int index, int total) {
   std::cerr << "synth: [" << index << "/" << total << "] " << image << "\n";
 }
@@ -84,13 +80,12 @@ void report_progress(const std::string& image, int index, int total) {
 int run_synth(const SynthOptions& options) {
   const config::RigConfig config = options.config.empty() ? drivers::default_sim_rig_config()
                                                           : config::load_rig_config(options.config);
-  const drivers::SimRig rig = synth_rig(config, options);
+  const drivers::SimRig rig = drivers::sim_rig_from_config(config, overrides_of(options));
   if (!sim::scene_fits_view(rig.bench.scene, rig.bench.render.camera)) {
     std::cerr << "synth: warning: scene '" << rig.bench.scene.name
               << "' is larger than the camera's view; part of it will not be seen\n";
   }
-  tools::SyntheticCapture capture =
-      tools::synthesize(config, overrides_of(options), report_progress);
+  tools::SyntheticCapture capture = tools::synthesize(rig, config.camera, report_progress);
   std::cerr << "synth: writing\n";
   const std::filesystem::path out(options.out);
   tools::write_synthetic_capture(out, capture);

@@ -146,6 +146,7 @@ Maps to_maps(const PipelineResult& result, const Session& session, const Pipelin
   maps.homography_px_to_mm = result.geometry.px_to_mm;
   maps.normals = result.normals.normals;
   maps.albedo = result.normals.albedo;
+  maps.directions = result.horizons;
   maps.session_id = session.manifest.id;
   maps.session_sha256 = session_sha256;
   maps.pipeline_version = std::string(pipeline_version());

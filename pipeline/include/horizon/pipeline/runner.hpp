@@ -12,11 +12,14 @@
 #include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/horizon.hpp"
 #include "horizon/pipeline/io/maps.hpp"
 #include "horizon/pipeline/io/session.hpp"
 #include "horizon/pipeline/linearise.hpp"
 #include "horizon/pipeline/normals.hpp"
 #include "horizon/pipeline/reference.hpp"
+#include "horizon/pipeline/ridges.hpp"
+#include "horizon/pipeline/shadows.hpp"
 
 namespace horizon::pipeline {
 
@@ -26,6 +29,9 @@ struct PipelineParams {
   GeometryParams geometry;
   ReferenceParams reference;
   NormalParams normals;
+  ShadowParams shadows;
+  RidgeParams ridges;
+  HorizonParams horizon;
 };
 
 nlohmann::json to_json(const PipelineParams& params);
@@ -41,6 +47,9 @@ struct PipelineResult {
   std::vector<cv::Vec3d> lamp_positions_mm;  // same order
   std::vector<CorrectedImage> corrected;     // same order
   NormalMaps normals;
+  std::vector<LampShadows> shadows;  // same order as the lamps
+  std::vector<LampRidges> ridges;    // same order
+  std::vector<HorizonMap> horizons;  // standard order N, NE, ... NW
   std::vector<StageTiming> timings;
 };
 
@@ -59,7 +68,7 @@ std::string_view pipeline_version();
 PipelineResult run_pipeline(const Session& session, const PipelineParams& params = {},
                             const ProgressCallback& progress = {});
 
-// The maps folder contents for a result (horizon maps are added by later stages).
+// The maps folder contents for a result.
 Maps to_maps(const PipelineResult& result, const Session& session, const PipelineParams& params,
              const std::string& session_sha256);
 

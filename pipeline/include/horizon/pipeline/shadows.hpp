@@ -1,0 +1,57 @@
+#pragma once
+
+// Step 4 of DESIGN.md: shadow masks per corrected image, split into attached
+// (n . l <= 0) and cast shadow.
+//
+// Beyond the paper's single threshold on grey levels, a pixel is compared with
+// what its own normal and albedo predict under that lamp: the ratio
+// observed / (albedo * n . l) is near 1 where lit and well below 1 in shadow,
+// whatever the albedo, so printed dark ink is not taken for shadow. The
+// paper's histogram minimisation picks the threshold on that ratio; pixels
+// without a normal fall back to the paper's threshold on grey levels.
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "horizon/pipeline/normals.hpp"
+#include "horizon/pipeline/reference.hpp"
+#include "horizon/pipeline/shadow_threshold.hpp"
+
+namespace horizon::pipeline {
+
+struct ShadowParams {
+  // Histogram of the ratio observed / predicted, over [0, ratio_range].
+  ShadowThresholdParams ratio_histogram{256, 1.0, 2.0, 0.0005, 0.5, 0.5};
+  double ratio_range = 2.0;
+  // Without a clear shadow mode in the ratio histogram: this ratio. Shadows
+  // on the bench are stray light and interreflection, well under half of the
+  // direct light; penumbrae cross it at their middle.
+  double fallback_ratio = 0.5;
+  // The histogram's threshold is only trusted inside these bounds.
+  double min_ratio = 0.2;
+  double max_ratio = 0.7;
+  // Pixels without a normal: the paper's threshold on the corrected values.
+  ShadowThresholdParams grey_histogram;
+  // n . l at or below this is attached shadow (with the per-pixel lamp direction).
+  double attached_max_cosine = 0.0;
+  // Connected cast regions smaller than this many pixels are dropped (noise).
+  int min_cast_area_px = 12;
+};
+
+struct LampShadows {
+  double ratio_threshold = 0.0;  // the threshold chosen on the ratio
+  bool ratio_from_histogram = false;
+  ShadowThreshold grey;  // the paper's threshold, used where there is no normal
+  cv::Mat ratio;         // CV_32FC1 observed / predicted (0 where unknown)
+  cv::Mat shadow;        // CV_8UC1 255 = in shadow (attached or cast)
+  cv::Mat attached;      // CV_8UC1 255 = attached shadow
+  cv::Mat cast;          // CV_8UC1 255 = cast shadow, small regions dropped
+  cv::Mat valid;         // CV_8UC1 255 = the pixel could be classified
+};
+
+// `image` was lit by the lamp at `lamp_mm`.
+LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& normals,
+                           const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm,
+                           const ShadowParams& params = {});
+
+}  // namespace horizon::pipeline

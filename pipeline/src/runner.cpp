@@ -133,6 +133,23 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     result.normals = estimate_normals(result.corrected, result.lamp_positions_mm,
                                       result.geometry.px_to_mm, params.normals);
   });
+  clock.run("shadows", 0.6, [&] {
+    for (size_t k = 0; k < result.corrected.size(); ++k) {
+      result.shadows.push_back(detect_shadows(result.corrected[k], result.normals,
+                                              result.lamp_positions_mm[k], result.geometry.px_to_mm,
+                                              params.shadows));
+    }
+  });
+  clock.run("ridges", 0.7, [&] {
+    for (size_t k = 0; k < result.shadows.size(); ++k) {
+      result.ridges.push_back(find_ridges(result.shadows[k], result.lamp_positions_mm[k],
+                                          result.geometry.px_to_mm, params.ridges));
+    }
+  });
+  clock.run("horizon", 0.85, [&] {
+    result.horizons = horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
+                                   result.geometry.px_to_mm, params.horizon);
+  });
   if (progress)
     progress("done", 1.0);
   return result;

@@ -20,11 +20,24 @@ struct HorizonParams {
   // Heights of the direction's own lamp's ridges are averaged with its two
   // neighbours' ridges within this radius.
   double combine_radius_px = 5.0;
+  // Ridges of the lamps within this many steps of the opposite lamp stop the
+  // walk: 2 is the paper's five lamps, 1 the three facing the direction
+  // (the two at right angles see the bump's sides, whose ridges run along
+  // the walk and cut it short; measured in docs/quality.md).
+  int opposing_span = 1;
+  // Every captured image observes the horizon toward its lamp at every pixel:
+  // above the lamp's elevation in cast shadow, below it where lit. With this
+  // on, the maps are corrected where, interpolated toward the lamp, they
+  // contradict what the lamp's image showed (by `agreement_margin_deg`).
+  bool agree_with_shadows = true;
+  double agreement_margin_deg = 0.5;
 };
 
-// `shadows[k]` and `ridges[k]` belong to the lamp of standard direction k (N, NE, ... NW).
+// `shadows[k]`, `ridges[k]` and `lamps_mm[k]` belong to the lamp of standard
+// direction k (N, NE, ... NW).
 std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
                                      const std::vector<LampRidges>& ridges,
+                                     const std::vector<cv::Vec3d>& lamps_mm,
                                      const cv::Matx33d& px_to_mm, const HorizonParams& params = {});
 
 }  // namespace horizon::pipeline

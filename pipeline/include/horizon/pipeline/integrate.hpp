@@ -21,7 +21,6 @@ cv::Mat integrate_normals(const cv::Mat& normals, const cv::Mat& valid,
 // Exact horizon elevations (degrees, 0..90) of a height field (mm, CV_32FC1,
 // on the pixel grid) toward each standard azimuth (N, NE, ... NW), by sweeps
 // along lines: cost proportional to pixels x directions.
-std::array<cv::Mat, 8> horizons_from_heights(const cv::Mat& height_mm,
-                                             const cv::Matx33d& px_to_mm);
+std::array<cv::Mat, 8> horizons_from_heights(const cv::Mat& height_mm, const cv::Matx33d& px_to_mm);
 
 }  // namespace horizon::pipeline

@@ -14,7 +14,7 @@ namespace horizon::pipeline {
 struct RelightLight {
   enum class Kind { directional, positional };
   Kind kind = Kind::directional;
-  double azimuth_deg = 0.0;    // directional: compass bearing toward the light
+  double azimuth_deg = 0.0;     // directional: compass bearing toward the light
   double elevation_deg = 45.0;  // directional: angle above the target plane
   cv::Vec3d position_mm;        // positional: world frame; every pixel has its own direction
 };

@@ -28,10 +28,11 @@ struct RidgeParams {
 };
 
 struct LampRidges {
-  cv::Mat height_mm;  // CV_32FC1 ridge height; 0 off ridges
-  cv::Mat ridge;      // CV_8UC1 255 = ridge pixel
-  int candidates = 0; // boundary pixels tested
-  int accepted = 0;   // ridge pixels, linked ones included
+  cv::Mat ridge;       // CV_8UC1 255 = ridge pixel
+  cv::Mat height_mm;   // CV_32FC1 ridge height above the shadow's far end; 0 off ridges
+  cv::Mat point_mm;    // CV_32FC2 world (x, y) of the occluding point (the shadow's edge)
+  int candidates = 0;  // boundary pixels tested
+  int accepted = 0;    // ridge pixels, linked ones included
 };
 
 LampRidges find_ridges(const LampShadows& shadows, const cv::Vec3d& lamp_mm,

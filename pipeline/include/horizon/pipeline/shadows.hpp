@@ -23,9 +23,11 @@ struct ShadowParams {
   // Histogram of the ratio observed / predicted, over [0, ratio_range].
   ShadowThresholdParams ratio_histogram{256, 1.0, 2.0, 0.0005, 0.5, 0.5};
   double ratio_range = 2.0;
-  // Without a clear shadow mode in the ratio histogram: this ratio. Shadows
-  // on the bench are stray light and interreflection, well under half of the
-  // direct light; penumbrae cross it at their middle.
+  // Without a clear shadow mode in the ratio histogram, the threshold lies
+  // halfway between the lit and the shadow level (docs/pipeline.md); with
+  // fewer shadow pixels than this fraction to measure the shadow level on,
+  // it is `fallback_ratio` times the lit level.
+  double min_shadow_fraction = 0.0005;
   double fallback_ratio = 0.5;
   // The histogram's threshold is only trusted inside these bounds.
   double min_ratio = 0.2;
@@ -35,7 +37,7 @@ struct ShadowParams {
   // n . l at or below this is attached shadow (with the per-pixel lamp direction).
   double attached_max_cosine = 0.0;
   // Connected cast regions smaller than this many pixels are dropped (noise).
-  int min_cast_area_px = 12;
+  int min_cast_area_px = 3;
 };
 
 struct LampShadows {

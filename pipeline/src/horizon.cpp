@@ -1,0 +1,277 @@
+#include "horizon/pipeline/horizon.hpp"
+
+#include <array>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/io/directions.hpp"
+
+namespace horizon::pipeline {
+namespace {
+
+constexpr int kDirections = 8;
+constexpr double kDegrees = 180.0 / CV_PI;
+
+int wrap(int k) {
+  return ((k % kDirections) + kDirections) % kDirections;
+}
+
+// What the walk meets at a pixel, for one direction.
+struct Events {
+  cv::Mat valid;      // CV_8UC1: a ridge of the direction's own lamp
+  cv::Mat height_mm;  // CV_32FC1: its height, combined with the neighbours' ridges
+  cv::Mat point_mm;   // CV_32FC2: its occluding point
+  cv::Mat opposing;   // CV_8UC1: a ridge of one of the other five lamps that stops the walk
+};
+
+cv::Mat disc(double radius) {
+  const int r = static_cast<int>(std::floor(radius));
+  cv::Mat kernel = cv::Mat::zeros(2 * r + 1, 2 * r + 1, CV_32FC1);
+  for (int y = -r; y <= r; ++y) {
+    for (int x = -r; x <= r; ++x) {
+      if (x * x + y * y <= radius * radius)
+        kernel.at<float>(y + r, x + r) = 1.0F;
+    }
+  }
+  return kernel;
+}
+
+// A ridge one pixel wide and 8-connected can be crossed diagonally by a line
+// without a common pixel; grown by a 4-neighbour cross it cannot. The grown
+// pixels take the ridge's height and occluding point.
+void thicken(cv::Mat& mask, cv::Mat& height, cv::Mat& point) {
+  const cv::Mat source = mask.clone();
+  const cv::Mat h = height.clone();
+  const cv::Mat p = point.clone();
+  const int dc[] = {1, -1, 0, 0};
+  const int dr[] = {0, 0, 1, -1};
+  for (int row = 0; row < source.rows; ++row) {
+    for (int col = 0; col < source.cols; ++col) {
+      if (!source.at<std::uint8_t>(row, col))
+        continue;
+      for (int i = 0; i < 4; ++i) {
+        const int r = row + dr[i], c = col + dc[i];
+        if (r < 0 || c < 0 || r >= source.rows || c >= source.cols || source.at<std::uint8_t>(r, c))
+          continue;
+        if (mask.at<std::uint8_t>(r, c) && height.at<float>(r, c) >= h.at<float>(row, col))
+          continue;
+        mask.at<std::uint8_t>(r, c) = 255;
+        height.at<float>(r, c) = h.at<float>(row, col);
+        point.at<cv::Vec2f>(r, c) = p.at<cv::Vec2f>(row, col);
+      }
+    }
+  }
+}
+
+cv::Mat thicken(const cv::Mat& mask) {
+  cv::Mat out;
+  cv::dilate(mask, out, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
+  return out;
+}
+
+Events direction_events(int k, const std::vector<LampShadows>& shadows,
+                        const std::vector<LampRidges>& ridges, const HorizonParams& params) {
+  const LampRidges& own = ridges[static_cast<size_t>(k)];
+  const cv::Mat kernel = disc(params.combine_radius_px);
+  cv::Mat sum = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
+  cv::Mat count = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
+  for (const int n : {k - 1, k, k + 1}) {
+    const LampRidges& r = ridges[static_cast<size_t>(wrap(n))];
+    cv::Mat on;
+    r.ridge.convertTo(on, CV_32FC1, 1.0 / 255.0);
+    cv::Mat s, c;
+    cv::filter2D(r.height_mm, s, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_CONSTANT);
+    cv::filter2D(on, c, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_CONSTANT);
+    sum += s;
+    count += c;
+  }
+  Events e;
+  e.valid = own.ridge.clone();
+  e.point_mm = own.point_mm.clone();
+  e.height_mm = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
+  cv::divide(sum, cv::max(count, 1.0F), e.height_mm);
+  e.height_mm.setTo(0.0F, ~e.valid);
+  thicken(e.valid, e.height_mm, e.point_mm);
+
+  // Opposing ridges (lamps on the far side) stop the walk, except inside the
+  // region all three valid lamps left in shadow (there the surface is lower
+  // than the ridges around it).
+  cv::Mat all_three = shadows[static_cast<size_t>(k)].shadow.clone();
+  for (const int n : {k - 1, k + 1})
+    all_three &= shadows[static_cast<size_t>(wrap(n))].shadow;
+  e.opposing = cv::Mat::zeros(own.ridge.size(), CV_8UC1);
+  for (int n = k + 4 - params.opposing_span; n <= k + 4 + params.opposing_span; ++n)
+    e.opposing |= ridges[static_cast<size_t>(wrap(n))].ridge;
+  e.opposing.setTo(0, all_three);
+  e.opposing = thicken(e.opposing);
+  e.opposing.setTo(0, e.valid);
+  return e;
+}
+
+struct Ridge {
+  cv::Vec2f point;
+  float height;
+};
+
+// The walk's state along one line, for either rule.
+class LineState {
+ public:
+  explicit LineState(HorizonParams::Rule rule) : rule_(rule) {}
+
+  void meet(const Ridge& ridge) {
+    if (rule_ == HorizonParams::Rule::first_ridge)
+      ridges_.clear();
+    // A nearer ridge at least as high hides every farther, lower one for good.
+    while (!ridges_.empty() && ridges_.back().height <= ridge.height)
+      ridges_.pop_back();
+    ridges_.push_back(ridge);
+  }
+  void stop() { ridges_.clear(); }
+
+  // `toward` is the world direction of the walk; a ridge point behind the
+  // pixel (the grown ridge pixels on the lamp's side) does not shadow it.
+  float elevation_deg(cv::Point2d here, cv::Point2d toward) const {
+    double best = 0.0;
+    for (const Ridge& r : ridges_) {
+      const cv::Point2d to_ridge(r.point[0] - here.x, r.point[1] - here.y);
+      if (to_ridge.dot(toward) <= 0.0)
+        continue;
+      const double d = std::hypot(to_ridge.x, to_ridge.y);
+      best = std::max(best, std::atan2(static_cast<double>(r.height), d) * kDegrees);
+    }
+    return static_cast<float>(best);
+  }
+
+ private:
+  HorizonParams::Rule rule_;
+  std::vector<Ridge> ridges_;  // farthest first
+};
+
+// Pixel step along the world direction of `azimuth` (its larger component 1).
+cv::Point2d pixel_step(const cv::Matx33d& px_to_mm, cv::Size size, double azimuth_deg) {
+  const cv::Matx33d mm_to_px = px_to_mm.inv();
+  const cv::Point2d centre = pixel_to_world(px_to_mm, size.width / 2.0, size.height / 2.0);
+  const double a = azimuth_deg / kDegrees;
+  const cv::Point2d ahead =
+      pixel_to_world(mm_to_px, centre.x + std::sin(a), centre.y + std::cos(a));
+  const cv::Point2d v(ahead.x - size.width / 2.0, ahead.y - size.height / 2.0);
+  const double major = std::max(std::abs(v.x), std::abs(v.y));
+  return v * (1.0 / major);
+}
+
+// One horizon map by sweeps: every line parallel to the direction is walked
+// from the lamp's side of the image away from it, so the nearest ridge toward
+// the lamp is always the last one met.
+cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
+              HorizonParams::Rule rule) {
+  const cv::Point2d toward = pixel_step(px_to_mm, e.valid.size(), azimuth_deg);
+  const cv::Point2d world(std::sin(azimuth_deg / kDegrees), std::cos(azimuth_deg / kDegrees));
+  const cv::Size size = e.valid.size();
+  cv::Mat out = cv::Mat::zeros(size, CV_32FC1);
+  const bool along_cols = std::abs(toward.x) >= std::abs(toward.y);
+  // Walk away from the lamp: against `toward`.
+  const cv::Point2d step = -toward;
+  const int length = along_cols ? size.width : size.height;
+  const int across = along_cols ? size.height : size.width;
+  const double slope = along_cols ? step.y : step.x;  // minor-axis shift per major step
+  const int extra = static_cast<int>(std::ceil(std::abs(slope) * length));
+  const int first = slope > 0 ? -extra : 0;
+  const int lines = across + extra;
+  cv::parallel_for_(cv::Range(0, lines), [&](const cv::Range& range) {
+    for (int line = range.start; line < range.end; ++line) {
+      LineState state(rule);
+      const int offset = first + line;
+      for (int i = 0; i < length; ++i) {
+        const int major = (along_cols ? step.x : step.y) > 0 ? i : length - 1 - i;
+        const int minor = offset + static_cast<int>(std::lround(slope * i));
+        if (minor < 0 || minor >= across)
+          continue;
+        const int col = along_cols ? major : minor;
+        const int row = along_cols ? minor : major;
+        if (e.valid.at<std::uint8_t>(row, col)) {
+          state.meet({e.point_mm.at<cv::Vec2f>(row, col), e.height_mm.at<float>(row, col)});
+        } else if (e.opposing.at<std::uint8_t>(row, col)) {
+          state.stop();
+        }
+        out.at<float>(row, col) = state.elevation_deg(pixel_to_world(px_to_mm, col, row), world);
+      }
+    }
+  });
+  return out;
+}
+
+// Makes the maps agree with what each lamp's image showed at each pixel,
+// interpolated toward that lamp the way relighting interpolates them.
+void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
+                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        double margin_deg) {
+  const cv::Size size = maps[0].elevation_deg.size();
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      std::array<float*, kDirections> h{};
+      for (int k = 0; k < kDirections; ++k)
+        h[static_cast<size_t>(k)] = maps[static_cast<size_t>(k)].elevation_deg.ptr<float>(row);
+      for (int col = 0; col < size.width; ++col) {
+        const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
+        for (int k = 0; k < kDirections; ++k) {
+          const LampShadows& s = shadows[static_cast<size_t>(k)];
+          const bool cast = s.cast.at<std::uint8_t>(row, col) != 0;
+          const bool lit =
+              !cast && s.valid.at<std::uint8_t>(row, col) && !s.shadow.at<std::uint8_t>(row, col);
+          if (!cast && !lit)
+            continue;
+          const LampRay ray = lamp_ray(lamps_mm[static_cast<size_t>(k)], static_cast<float>(p.x),
+                                       static_cast<float>(p.y));
+          double azimuth = std::atan2(ray.direction[0], ray.direction[1]) * kDegrees;
+          if (azimuth < 0.0)
+            azimuth += 360.0;
+          const double elevation = std::asin(ray.direction[2]) * kDegrees;
+          const int a = static_cast<int>(std::floor(azimuth / 45.0)) % kDirections;
+          const int b = wrap(a + 1);
+          const double wb = azimuth / 45.0 - std::floor(azimuth / 45.0);
+          const double wa = 1.0 - wb;
+          float& ha = h[static_cast<size_t>(a)][col];
+          float& hb = h[static_cast<size_t>(b)][col];
+          const double seen = wa * ha + wb * hb;
+          if (cast && seen < elevation + margin_deg) {
+            // Raise the nearer direction's map, which the lamp observes most directly.
+            float& near = wa >= wb ? ha : hb;
+            const double w_near = std::max(wa, wb);
+            const double rest = seen - w_near * near;
+            near = static_cast<float>(std::min(90.0, (elevation + margin_deg - rest) / w_near));
+          } else if (lit && seen > elevation - margin_deg && seen > 0.0) {
+            const double scale = std::max(0.0, elevation - margin_deg) / seen;
+            ha = static_cast<float>(ha * scale);
+            hb = static_cast<float>(hb * scale);
+          }
+        }
+      }
+    }
+  });
+}
+
+}  // namespace
+
+std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
+                                     const std::vector<LampRidges>& ridges,
+                                     const std::vector<cv::Vec3d>& lamps_mm,
+                                     const cv::Matx33d& px_to_mm, const HorizonParams& params) {
+  if (shadows.size() != kDirections || ridges.size() != kDirections ||
+      lamps_mm.size() != kDirections)
+    throw std::invalid_argument("horizon maps need the shadows and ridges of all eight lamps");
+  std::vector<HorizonMap> maps;
+  for (int k = 0; k < kDirections; ++k) {
+    const StandardDirection& direction = kStandardDirections[static_cast<size_t>(k)];
+    const Events events = direction_events(k, shadows, ridges, params);
+    maps.push_back({direction.name, direction.azimuth_deg,
+                    sweep(events, px_to_mm, direction.azimuth_deg, params.rule), "",
+                    nlohmann::json::object()});
+  }
+  if (params.agree_with_shadows)
+    agree_with_shadows(maps, shadows, lamps_mm, px_to_mm, params.agreement_margin_deg);
+  return maps;
+}
+
+}  // namespace horizon::pipeline

@@ -3,7 +3,8 @@
 // Step 8 of DESIGN.md: the surface rendered under any light from its maps.
 // The horizon toward the light's azimuth is interpolated between the two
 // nearest standard azimuths; a pixel is in cast shadow when the light's
-// elevation is below it. Shading is albedo * max(n . l, 0).
+// elevation is below it. Shading is albedo * max(n . l, 0), times the
+// visibility, plus an ambient term (docs/pipeline.md, stage 8).
 
 #include <opencv2/core.hpp>
 
@@ -14,9 +15,9 @@ namespace horizon::pipeline {
 struct RelightLight {
   enum class Kind { directional, positional };
   Kind kind = Kind::directional;
-  double azimuth_deg = 0.0;    // directional: compass bearing toward the light
-  double elevation_deg = 45.0;  // directional: angle above the target plane
-  cv::Vec3d position_mm;        // positional: world frame; every pixel has its own direction
+  double azimuth_deg = 0.0;     // directional: compass bearing toward the light
+  double elevation_deg = 45.0;  // directional: angle above the target plane, in (0, 90]
+  cv::Vec3d position_mm;        // positional: world frame, z > 0; every pixel has its own direction
 };
 
 struct RelightParams {
@@ -29,7 +30,8 @@ struct RelightParams {
 
 struct RelitImage {
   cv::Mat radiance;     // CV_32FC1: albedo * max(n . l, 0) * visibility + ambient * albedo
-  cv::Mat visibility;   // CV_32FC1, 1 lit .. 0 in cast shadow (the soft edge in between)
+  cv::Mat visibility;   // CV_32FC1, 1 lit .. 0 in cast shadow (the soft edge in between);
+                        // from the horizon alone, so also set where the pixel is attached
   cv::Mat cast_shadow;  // CV_8UC1, 255 where the light's elevation is below the horizon
                         // and the surface faces the light (n . l > 0)
   cv::Mat attached;     // CV_8UC1, 255 where n . l <= 0 or there is no normal

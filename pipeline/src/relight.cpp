@@ -1,0 +1,262 @@
+#include "horizon/pipeline/relight.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/io/directions.hpp"
+
+namespace horizon::pipeline {
+namespace {
+
+constexpr double kStepDeg = 45.0;  // between neighbouring standard azimuths
+constexpr double kDegPerRad = 180.0 / CV_PI;
+
+// The eight horizon maps indexed as kStandardDirections (N, NE, ... NW),
+// found by their azimuth so the order of maps.directions does not matter.
+using StandardHorizons = std::array<const cv::Mat*, kStandardDirections.size()>;
+
+double wrap_azimuth(double azimuth_deg) {
+  const double wrapped = std::fmod(azimuth_deg, 360.0);
+  return wrapped < 0.0 ? wrapped + 360.0 : wrapped;
+}
+
+// Index into kStandardDirections of a standard azimuth, or -1.
+int standard_index(double azimuth_deg) {
+  const double a = wrap_azimuth(azimuth_deg);
+  const double k = std::round(a / kStepDeg);
+  if (std::abs(a - k * kStepDeg) > 1e-6) {
+    return -1;
+  }
+  return static_cast<int>(k) % static_cast<int>(kStandardDirections.size());
+}
+
+StandardHorizons standard_horizons(const Maps& maps) {
+  StandardHorizons found{};
+  for (const HorizonMap& direction : maps.directions) {
+    const int k = standard_index(direction.azimuth_deg);
+    if (k < 0 || found[k] != nullptr) {
+      continue;
+    }
+    const cv::Mat& m = direction.elevation_deg;
+    if (m.type() != CV_32FC1 || m.cols != maps.width || m.rows != maps.height) {
+      throw std::invalid_argument("relight: the horizon map of " + direction.name + " is not a " +
+                                  std::to_string(maps.width) + "x" + std::to_string(maps.height) +
+                                  " CV_32FC1 map");
+    }
+    found[k] = &m;
+  }
+  std::string missing;
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    if (found[k] == nullptr) {
+      missing += (missing.empty() ? "" : " ") + std::string(kStandardDirections[k].name);
+    }
+  }
+  if (!missing.empty()) {
+    throw std::invalid_argument("relight: the maps lack the horizon map(s) of " + missing +
+                                "; all eight standard directions (" + standard_direction_names() +
+                                ") are needed");
+  }
+  return found;
+}
+
+// The two standard directions around an azimuth and the weight of the second.
+struct Bracket {
+  int lower;
+  int upper;
+  float t;  // 0 at `lower`, 1 at `upper`
+};
+
+Bracket bracket(double azimuth_deg) {
+  const double s = wrap_azimuth(azimuth_deg) / kStepDeg;
+  const double below = std::floor(s);
+  const int n = static_cast<int>(kStandardDirections.size());
+  const int lower = static_cast<int>(below) % n;
+  return {lower, (lower + 1) % n, static_cast<float>(s - below)};
+}
+
+// One row of each of the eight maps, so a pixel's interpolation is two loads.
+struct HorizonRows {
+  std::array<const float*, kStandardDirections.size()> rows;
+
+  HorizonRows(const StandardHorizons& maps, int row) {
+    for (std::size_t k = 0; k < maps.size(); ++k) {
+      rows[k] = maps[k]->ptr<float>(row);
+    }
+  }
+  float at(int col, const Bracket& b) const {
+    return rows[b.lower][col] * (1.0f - b.t) + rows[b.upper][col] * b.t;
+  }
+};
+
+// The light as one pixel sees it.
+struct PixelLight {
+  cv::Vec3d direction;  // unit, toward the light
+  double elevation_deg;
+  Bracket bracket;
+};
+
+PixelLight pixel_light(const cv::Vec3d& direction) {
+  const double azimuth = std::atan2(direction[0], direction[1]) * kDegPerRad;
+  const double elevation = std::asin(std::clamp(direction[2], -1.0, 1.0)) * kDegPerRad;
+  return {direction, elevation, bracket(azimuth)};
+}
+
+PixelLight directional_light(const RelightLight& light) {
+  const double az = light.azimuth_deg / kDegPerRad;
+  const double el = light.elevation_deg / kDegPerRad;
+  const cv::Vec3d l(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el));
+  // Keep the caller's angles rather than re-deriving them from l: at 90 degrees
+  // the azimuth is lost, and a standard azimuth must hit its map exactly.
+  return {l, light.elevation_deg, bracket(light.azimuth_deg)};
+}
+
+PixelLight positional_light(const cv::Vec3d& lamp, const cv::Matx33d& h, int col, int row) {
+  const cv::Point2d p = pixel_to_world(h, col, row);
+  const cv::Vec3d to_lamp(lamp[0] - p.x, lamp[1] - p.y, lamp[2]);
+  return pixel_light(to_lamp / cv::norm(to_lamp));
+}
+
+void check_light(const RelightLight& light) {
+  if (light.kind == RelightLight::Kind::directional) {
+    if (!std::isfinite(light.azimuth_deg)) {
+      throw std::invalid_argument("relight: the light's azimuth is not a finite number");
+    }
+    if (!(light.elevation_deg > 0.0 && light.elevation_deg <= 90.0)) {
+      throw std::invalid_argument(
+          "relight: the light's elevation must be above 0 and at most 90 "
+          "degrees (a light at or below the target plane lights nothing), "
+          "got " +
+          std::to_string(light.elevation_deg));
+    }
+    return;
+  }
+  const cv::Vec3d& p = light.position_mm;
+  if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+    throw std::invalid_argument("relight: the light's position is not finite");
+  }
+  if (!(p[2] > 0.0)) {
+    throw std::invalid_argument(
+        "relight: the light must be above the target plane (z > 0 mm), "
+        "got z = " +
+        std::to_string(p[2]) + " mm");
+  }
+}
+
+void check_inputs(const Maps& maps, const RelightParams& params) {
+  const cv::Size size(maps.width, maps.height);
+  if (maps.normals.type() != CV_32FC3 || maps.normals.size() != size) {
+    throw std::invalid_argument("relight: the normals must be a CV_32FC3 map of the maps' size");
+  }
+  if (maps.albedo.type() != CV_32FC1 || maps.albedo.size() != size) {
+    throw std::invalid_argument("relight: the albedo must be a CV_32FC1 map of the maps' size");
+  }
+  if (!(params.soft_edge_deg >= 0.0) || !std::isfinite(params.soft_edge_deg)) {
+    throw std::invalid_argument("relight: soft_edge_deg must be 0 or more");
+  }
+  if (!(params.ambient >= 0.0) || !std::isfinite(params.ambient)) {
+    throw std::invalid_argument("relight: ambient must be 0 or more");
+  }
+}
+
+float visibility(double elevation_deg, float horizon_deg, double soft_edge_deg) {
+  if (soft_edge_deg <= 0.0) {
+    return elevation_deg >= horizon_deg ? 1.0f : 0.0f;
+  }
+  const double ramp = (elevation_deg - horizon_deg) / soft_edge_deg + 0.5;
+  return static_cast<float>(std::clamp(ramp, 0.0, 1.0));
+}
+
+struct RowOut {
+  float* radiance;
+  float* visibility;
+  uchar* cast_shadow;
+  uchar* attached;
+};
+
+// A normal of (near) zero length, or NaN, is a pixel the pipeline gave no normal.
+bool has_normal(const cv::Vec3f& n) {
+  return n.dot(n) > 1e-12f;
+}
+
+void shade(const cv::Vec3f& n, float albedo, const PixelLight& light, float horizon,
+           const RelightParams& params, RowOut& out, int col) {
+  const double cosine = has_normal(n) ? cv::Vec3d(n).dot(light.direction) : 0.0;
+  const float v = visibility(light.elevation_deg, horizon, params.soft_edge_deg);
+  const bool faces_light = cosine > 0.0;
+  out.visibility[col] = v;
+  out.attached[col] = faces_light ? 0 : 255;
+  // The mask is the hard test whatever the soft edge, so it matches the horizon maps' meaning.
+  out.cast_shadow[col] = faces_light && light.elevation_deg < horizon ? 255 : 0;
+  const double lit = faces_light ? cosine * v : 0.0;
+  out.radiance[col] = static_cast<float>(albedo * (lit + params.ambient));
+}
+
+RelitImage allocate(cv::Size size) {
+  return {cv::Mat(size, CV_32FC1), cv::Mat(size, CV_32FC1), cv::Mat(size, CV_8UC1),
+          cv::Mat(size, CV_8UC1)};
+}
+
+// Runs `light_at(col, row)` -> PixelLight for every pixel, rows in parallel.
+template <typename LightAt>
+void shade_all(const Maps& maps, const StandardHorizons& horizons, const RelightParams& params,
+               LightAt light_at, RelitImage& out) {
+  cv::parallel_for_(cv::Range(0, maps.height), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      const HorizonRows horizon(horizons, row);
+      const auto* normal = maps.normals.ptr<cv::Vec3f>(row);
+      const float* albedo = maps.albedo.ptr<float>(row);
+      RowOut dst{out.radiance.ptr<float>(row), out.visibility.ptr<float>(row),
+                 out.cast_shadow.ptr<uchar>(row), out.attached.ptr<uchar>(row)};
+      for (int col = 0; col < maps.width; ++col) {
+        const PixelLight light = light_at(col, row);
+        shade(normal[col], albedo[col], light, horizon.at(col, light.bracket), params, dst, col);
+      }
+    }
+  });
+}
+
+}  // namespace
+
+cv::Mat horizon_toward(const Maps& maps, double azimuth_deg) {
+  if (!std::isfinite(azimuth_deg)) {
+    throw std::invalid_argument("horizon_toward: the azimuth is not a finite number");
+  }
+  const StandardHorizons horizons = standard_horizons(maps);
+  const Bracket b = bracket(azimuth_deg);
+  cv::Mat out(maps.height, maps.width, CV_32FC1);
+  cv::parallel_for_(cv::Range(0, maps.height), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      const HorizonRows horizon(horizons, row);
+      auto* dst = out.ptr<float>(row);
+      for (int col = 0; col < maps.width; ++col) {
+        dst[col] = horizon.at(col, b);
+      }
+    }
+  });
+  return out;
+}
+
+RelitImage relight(const Maps& maps, const RelightLight& light, const RelightParams& params) {
+  check_light(light);
+  check_inputs(maps, params);
+  const StandardHorizons horizons = standard_horizons(maps);
+  RelitImage out = allocate({maps.width, maps.height});
+  if (light.kind == RelightLight::Kind::directional) {
+    const PixelLight fixed = directional_light(light);
+    shade_all(
+        maps, horizons, params, [&](int, int) { return fixed; }, out);
+  } else {
+    const cv::Vec3d lamp = light.position_mm;
+    const cv::Matx33d h = maps.homography_px_to_mm;
+    shade_all(
+        maps, horizons, params,
+        [&](int col, int row) { return positional_light(lamp, h, col, row); }, out);
+  }
+  return out;
+}
+
+}  // namespace horizon::pipeline

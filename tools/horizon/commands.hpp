@@ -23,6 +23,10 @@ void add_inspect_command(CLI::App& app, Action& run);
 // `horizon process SESSION --out DIR`: run the pipeline offline.
 void add_process_command(CLI::App& app, Action& run);
 
+// `horizon relight MAPS (--azimuth DEG --elevation DEG | --position X,Y,Z) -o OUT.png`:
+// render a maps folder under a new light, with its cast shadows.
+void add_relight_command(CLI::App& app, Action& run);
+
 // `horizon synth --scene NAME --out DIR ...`: render a session on the simulated
 // bench, with its ground truth in DIR/ground-truth/.
 void add_synth_command(CLI::App& app, Action& run);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add_check_config_command(app, run);
   add_inspect_command(app, run);
   add_process_command(app, run);
+  add_relight_command(app, run);
   add_synth_command(app, run);
 
   try {

@@ -78,6 +78,16 @@ Bracket bracket(double azimuth_deg) {
   return {lower, (lower + 1) % n, static_cast<float>(s - below)};
 }
 
+// The same for a bearing in [-180, 180] degrees, as atan2 gives it, without
+// bracket()'s fmod and floor: this runs at every pixel of a positional light.
+Bracket bracket_of_bearing(float azimuth_deg) {
+  static_assert(kStandardDirections.size() == 8);
+  const float s = (azimuth_deg < 0.0f ? azimuth_deg + 360.0f : azimuth_deg) / 45.0f;
+  const int below = static_cast<int>(s);  // s >= 0: truncation is floor
+  const int lower = below & 7;            // 360 degrees is N
+  return {lower, (lower + 1) & 7, s - static_cast<float>(below)};
+}
+
 // One row of each of the eight maps, so a pixel's interpolation is two loads.
 struct HorizonRows {
   std::array<const float*, kStandardDirections.size()> rows;
@@ -92,18 +102,13 @@ struct HorizonRows {
   }
 };
 
-// The light as one pixel sees it.
+// The light as one pixel sees it, in single precision: enough for horizon maps
+// stored in 90/65535 degree steps, and float trigonometry is cheaper per pixel.
 struct PixelLight {
-  cv::Vec3d direction;  // unit, toward the light
-  double elevation_deg;
+  cv::Vec3f direction;  // unit, toward the light
+  float elevation_deg;
   Bracket bracket;
 };
-
-PixelLight pixel_light(const cv::Vec3d& direction) {
-  const double azimuth = std::atan2(direction[0], direction[1]) * kDegPerRad;
-  const double elevation = std::asin(std::clamp(direction[2], -1.0, 1.0)) * kDegPerRad;
-  return {direction, elevation, bracket(azimuth)};
-}
 
 PixelLight directional_light(const RelightLight& light) {
   const double az = light.azimuth_deg / kDegPerRad;
@@ -111,13 +116,16 @@ PixelLight directional_light(const RelightLight& light) {
   const cv::Vec3d l(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el));
   // Keep the caller's angles rather than re-deriving them from l: at 90 degrees
   // the azimuth is lost, and a standard azimuth must hit its map exactly.
-  return {l, light.elevation_deg, bracket(light.azimuth_deg)};
+  return {cv::Vec3f(l), static_cast<float>(light.elevation_deg), bracket(light.azimuth_deg)};
 }
 
 PixelLight positional_light(const cv::Vec3d& lamp, const cv::Matx33d& h, int col, int row) {
   const cv::Point2d p = pixel_to_world(h, col, row);
-  const cv::Vec3d to_lamp(lamp[0] - p.x, lamp[1] - p.y, lamp[2]);
-  return pixel_light(to_lamp / cv::norm(to_lamp));
+  const LampRay ray = lamp_ray(lamp, static_cast<float>(p.x), static_cast<float>(p.y));
+  const cv::Vec3f& l = ray.direction;
+  const float azimuth = std::atan2(l[0], l[1]) * static_cast<float>(kDegPerRad);
+  const float elevation = std::asin(std::min(l[2], 1.0f)) * static_cast<float>(kDegPerRad);
+  return {l, elevation, bracket_of_bearing(azimuth)};
 }
 
 void check_light(const RelightLight& light) {
@@ -162,13 +170,22 @@ void check_inputs(const Maps& maps, const RelightParams& params) {
   }
 }
 
-float visibility(double elevation_deg, float horizon_deg, double soft_edge_deg) {
-  if (soft_edge_deg <= 0.0) {
-    return elevation_deg >= horizon_deg ? 1.0f : 0.0f;
+// The visibility ramp, set up once per image.
+struct Edge {
+  bool soft;
+  float inverse_width;
+
+  explicit Edge(double soft_edge_deg)
+      : soft(soft_edge_deg > 0.0),
+        inverse_width(soft ? static_cast<float>(1.0 / soft_edge_deg) : 0.0f) {}
+
+  float visibility(float elevation_deg, float horizon_deg) const {
+    if (!soft) {
+      return elevation_deg >= horizon_deg ? 1.0f : 0.0f;
+    }
+    return std::clamp((elevation_deg - horizon_deg) * inverse_width + 0.5f, 0.0f, 1.0f);
   }
-  const double ramp = (elevation_deg - horizon_deg) / soft_edge_deg + 0.5;
-  return static_cast<float>(std::clamp(ramp, 0.0, 1.0));
-}
+};
 
 struct RowOut {
   float* radiance;
@@ -177,22 +194,19 @@ struct RowOut {
   uchar* attached;
 };
 
-// A normal of (near) zero length, or NaN, is a pixel the pipeline gave no normal.
-bool has_normal(const cv::Vec3f& n) {
-  return n.dot(n) > 1e-12f;
-}
-
 void shade(const cv::Vec3f& n, float albedo, const PixelLight& light, float horizon,
-           const RelightParams& params, RowOut& out, int col) {
-  const double cosine = has_normal(n) ? cv::Vec3d(n).dot(light.direction) : 0.0;
-  const float v = visibility(light.elevation_deg, horizon, params.soft_edge_deg);
-  const bool faces_light = cosine > 0.0;
+           const Edge& edge, float ambient, RowOut& out, int col) {
+  // A normal of (near) zero length, or NaN, marks a pixel the pipeline gave no normal.
+  const bool has_normal = n.dot(n) > 1e-12f;
+  const float cosine = has_normal ? n.dot(light.direction) : 0.0f;
+  const float v = edge.visibility(light.elevation_deg, horizon);
+  const bool faces_light = cosine > 0.0f;
   out.visibility[col] = v;
   out.attached[col] = faces_light ? 0 : 255;
-  // The mask is the hard test whatever the soft edge, so it matches the horizon maps' meaning.
+  // The mask is the hard test whatever the soft edge, so it keeps the horizon maps' meaning.
   out.cast_shadow[col] = faces_light && light.elevation_deg < horizon ? 255 : 0;
-  const double lit = faces_light ? cosine * v : 0.0;
-  out.radiance[col] = static_cast<float>(albedo * (lit + params.ambient));
+  const float lit = faces_light ? cosine * v : 0.0f;
+  out.radiance[col] = albedo * (lit + ambient);
 }
 
 RelitImage allocate(cv::Size size) {
@@ -204,6 +218,8 @@ RelitImage allocate(cv::Size size) {
 template <typename LightAt>
 void shade_all(const Maps& maps, const StandardHorizons& horizons, const RelightParams& params,
                LightAt light_at, RelitImage& out) {
+  const Edge edge(params.soft_edge_deg);
+  const auto ambient = static_cast<float>(params.ambient);
   cv::parallel_for_(cv::Range(0, maps.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       const HorizonRows horizon(horizons, row);
@@ -213,7 +229,8 @@ void shade_all(const Maps& maps, const StandardHorizons& horizons, const Relight
                  out.cast_shadow.ptr<uchar>(row), out.attached.ptr<uchar>(row)};
       for (int col = 0; col < maps.width; ++col) {
         const PixelLight light = light_at(col, row);
-        shade(normal[col], albedo[col], light, horizon.at(col, light.bracket), params, dst, col);
+        shade(normal[col], albedo[col], light, horizon.at(col, light.bracket), edge, ambient, dst,
+              col);
       }
     }
   });

@@ -134,11 +134,9 @@ void check_light(const RelightLight& light) {
       throw std::invalid_argument("relight: the light's azimuth is not a finite number");
     }
     if (!(light.elevation_deg > 0.0 && light.elevation_deg <= 90.0)) {
-      throw std::invalid_argument(
-          "relight: the light's elevation must be above 0 and at most 90 "
-          "degrees (a light at or below the target plane lights nothing), "
-          "got " +
-          std::to_string(light.elevation_deg));
+      throw std::invalid_argument("relight: the light's elevation must be above 0 and at most " +
+                                  std::string("90 degrees (at or below the plane it lights ") +
+                                  "nothing), got " + std::to_string(light.elevation_deg));
     }
     return;
   }
@@ -148,8 +146,7 @@ void check_light(const RelightLight& light) {
   }
   if (!(p[2] > 0.0)) {
     throw std::invalid_argument(
-        "relight: the light must be above the target plane (z > 0 mm), "
-        "got z = " +
+        "relight: the light must be above the target plane (z > 0 mm), got z = " +
         std::to_string(p[2]) + " mm");
   }
 }
@@ -196,8 +193,9 @@ struct RowOut {
 
 void shade(const cv::Vec3f& n, float albedo, const PixelLight& light, float horizon,
            const Edge& edge, float ambient, RowOut& out, int col) {
-  // A normal of (near) zero length, or NaN, marks a pixel the pipeline gave no normal.
-  const bool has_normal = n.dot(n) > 1e-12f;
+  // The pipeline stores a zero normal where it has none, and normals.png turns
+  // that into components of 1.5e-5, so anything far shorter than unit (or NaN) counts.
+  const bool has_normal = n.dot(n) > 0.25f;
   const float cosine = has_normal ? n.dot(light.direction) : 0.0f;
   const float v = edge.visibility(light.elevation_deg, horizon);
   const bool faces_light = cosine > 0.0f;

@@ -267,24 +267,33 @@ TEST(Relight, PositionalLightTakesEachPixelsOwnAzimuth) {
 
 TEST(Relight, AttachedWhereATiltedNormalFacesAwayFromAPositionalLight) {
   // Left half: normals tilted 60 degrees toward the East; right half flat; one
-  // pixel without a normal. The lamp is low in the West, so the left half faces away.
+  // pixel without a normal, stored as zero or read back from normals.png. The
+  // lamp is low in the West, so the left half faces away.
   Maps maps = constant_horizon_maps(kSize, 80.0f);  // every lit pixel also in cast shadow
   const cv::Vec3f east(static_cast<float>(std::sin(rad(60.0))), 0.0f,
                        static_cast<float>(std::cos(rad(60.0))));
   maps.normals(cv::Rect(0, 0, 20, kSize.height)).setTo(cv::Scalar(east[0], east[1], east[2]));
   maps.normals.at<cv::Vec3f>(5, 30) = cv::Vec3f(0.0f, 0.0f, 0.0f);
+  // What normals.png gives back for a zero normal: round(0.5 * 65535) / 65535 * 2 - 1.
+  const float decoded_zero = static_cast<float>(32768.0 / 65535.0 * 2.0 - 1.0);
+  maps.normals.at<cv::Vec3f>(6, 30) = cv::Vec3f(decoded_zero, decoded_zero, decoded_zero);
   RelightParams params;
   params.ambient = 0.2;
   const RelitImage image = relight(maps, positional({-50.0, 0.0, 20.0}), params);
   for (int row = 0; row < kSize.height; ++row) {
     for (int col = 0; col < kSize.width; ++col) {
-      const bool away = col < 20 || (col == 30 && row == 5);
+      const bool away = col < 20 || (col == 30 && (row == 5 || row == 6));
       EXPECT_EQ(image.attached.at<uchar>(row, col), away ? 255 : 0) << col << "," << row;
       // Attached pixels are not counted as cast shadow, though the horizon hides the lamp.
       EXPECT_EQ(image.cast_shadow.at<uchar>(row, col), away ? 0 : 255) << col << "," << row;
       EXPECT_NEAR(image.radiance.at<float>(row, col), 0.5 * 0.2, kTolerance);
     }
   }
+  // Also from a light the decoded zero's tiny components lean toward (n . l > 0).
+  const RelitImage from_north = relight(maps, directional(0.0, 45.0), params);
+  EXPECT_EQ(from_north.attached.at<uchar>(5, 30), 255);
+  EXPECT_EQ(from_north.attached.at<uchar>(6, 30), 255);
+  EXPECT_NEAR(from_north.radiance.at<float>(6, 30), 0.5 * 0.2, kTolerance);
 }
 
 TEST(Relight, LightAtOrBelowThePlaneIsAnError) {

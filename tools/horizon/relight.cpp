@@ -151,7 +151,7 @@ int run_relight(const RelightOptions& options) {
   try {
     image = pipeline::relight(maps, light_of(options), params);
   } catch (const std::invalid_argument& error) {
-    std::cerr << "horizon relight: " << options.maps.string() << ": " << error.what() << "\n";
+    std::cerr << options.maps.string() << ": " << error.what() << "\n";
     return kExitFailure;
   }
   pipeline::write_file_atomically(options.out, encode(image, options.mask));

@@ -31,7 +31,7 @@ expect_png() {
 
 nothing_written() {
   [ ! -e "$1" ] || fail "$1 was written although the command failed"
-  if ls -A "$(dirname "$1")" | grep -q '\.tmp-'; then fail "a temporary file was left"; fi
+  if compgen -G "$(dirname "$1")/.*.tmp-*" >/dev/null; then fail "a temporary file was left"; fi
 }
 
 cp -r "$source_dir/tests/data/maps/tiny" "$work/maps"

@@ -143,14 +143,16 @@ Candidate test_pixel(const StateMap& map, const cv::Matx33d& px_to_mm, const cv:
 }
 
 // Rejected boundary pixels between ridge pixels on both sides within the gap
-// are linked into the ridge, with their neighbours' mean height.
+// are linked into the ridge, with the mean height and point of the closest
+// such pair (the ridge the gap interrupts, not a nearby one).
 void link_gaps(const cv::Mat& boundary, LampRidges& out, int gap) {
   const cv::Mat ridge = out.ridge.clone();
+  std::vector<cv::Point> near;
   for (int row = 0; row < ridge.rows; ++row) {
     for (int col = 0; col < ridge.cols; ++col) {
       if (!boundary.at<std::uint8_t>(row, col) || ridge.at<std::uint8_t>(row, col))
         continue;
-      std::vector<cv::Point> near;
+      near.clear();
       for (int dr = -gap; dr <= gap; ++dr) {
         for (int dc = -gap; dc <= gap; ++dc) {
           const int r = row + dr, c = col + dc;
@@ -158,22 +160,28 @@ void link_gaps(const cv::Mat& boundary, LampRidges& out, int gap) {
             near.emplace_back(dc, dr);
         }
       }
-      bool both_sides = false;
-      for (size_t i = 0; i < near.size() && !both_sides; ++i) {
-        for (size_t j = i + 1; j < near.size() && !both_sides; ++j)
-          both_sides = near[i].dot(near[j]) < 0;
+      int best_i = -1, best_j = -1;
+      double best = 0.0;
+      for (size_t i = 0; i < near.size(); ++i) {
+        for (size_t j = i + 1; j < near.size(); ++j) {
+          if (near[i].dot(near[j]) >= 0)
+            continue;  // not on opposite sides
+          const double spread = cv::norm(near[i]) + cv::norm(near[j]);
+          if (best_i < 0 || spread < best) {
+            best = spread;
+            best_i = static_cast<int>(i);
+            best_j = static_cast<int>(j);
+          }
+        }
       }
-      if (!both_sides)
+      if (best_i < 0)
         continue;
-      float height = 0.0F;
-      cv::Vec2f point(0.0F, 0.0F);
-      for (const cv::Point& d : near) {
-        height += out.height_mm.at<float>(row + d.y, col + d.x);
-        point += out.point_mm.at<cv::Vec2f>(row + d.y, col + d.x);
-      }
-      const float n = static_cast<float>(near.size());
-      out.height_mm.at<float>(row, col) = height / n;
-      out.point_mm.at<cv::Vec2f>(row, col) = point / n;
+      const cv::Point a = cv::Point(col, row) + near[static_cast<size_t>(best_i)];
+      const cv::Point b = cv::Point(col, row) + near[static_cast<size_t>(best_j)];
+      out.height_mm.at<float>(row, col) =
+          0.5F * (out.height_mm.at<float>(a) + out.height_mm.at<float>(b));
+      out.point_mm.at<cv::Vec2f>(row, col) =
+          0.5F * (out.point_mm.at<cv::Vec2f>(a) + out.point_mm.at<cv::Vec2f>(b));
       out.ridge.at<std::uint8_t>(row, col) = kOn;
       ++out.accepted;
     }

@@ -29,11 +29,24 @@ TEST(Runner, ProcessesAStoredSessionEndToEnd) {
   std::vector<std::string> stages;
   const PipelineResult result = run_pipeline(
       session, {}, [&](std::string_view stage, double) { stages.emplace_back(stage); });
-  EXPECT_EQ(stages, (std::vector<std::string>{"geometry", "reference", "normals", "done"}));
-  ASSERT_EQ(result.timings.size(), 3u);
+  const std::vector<std::string> expected{"geometry", "reference", "normals", "shadows",
+                                          "ridges",   "horizon",   "done"};
+  EXPECT_EQ(stages, expected);
+  ASSERT_EQ(result.timings.size(), 6u);
   EXPECT_EQ(result.timings[2].stage, "normals");
   EXPECT_EQ(result.lamp_names.front(), "N");
   EXPECT_EQ(result.corrected.size(), 8u);
+  EXPECT_EQ(result.shadows.size(), 8u);
+  EXPECT_EQ(result.ridges.size(), 8u);
+  ASSERT_EQ(result.horizons.size(), 8u);
+  EXPECT_EQ(result.horizons[6].name, "W");
+  // The bump casts no shadow in this closed-form rendering (it has none), so
+  // nothing on the plane around it may be given a horizon above the lamps'.
+  for (const HorizonMap& map : result.horizons) {
+    double highest = 0.0;
+    cv::minMaxLoc(map.elevation_deg, nullptr, &highest);
+    EXPECT_LT(highest, 90.0);
+  }
   const auto scene = testing::bump_scene(size, testing::test_homography(size));
   // 16-bit quantisation of the stored images is the only error left.
   EXPECT_LT(max_angle_error(result.normals, scene), 0.2);
@@ -49,6 +62,10 @@ TEST(Runner, MapsCarryTheSessionAndParameters) {
   EXPECT_EQ(maps.session_id, "analytic-bump");
   EXPECT_EQ(maps.session_sha256, "abc123");
   EXPECT_EQ(maps.pipeline_parameters["normals"]["min_lamps"], 3);
+  EXPECT_EQ(maps.pipeline_parameters["horizon"]["rule"], "first_ridge");
+  EXPECT_EQ(maps.pipeline_parameters["ridges"]["aperture_beta_deg"], 25.0);
+  ASSERT_EQ(maps.directions.size(), 8u);
+  EXPECT_EQ(maps.directions[1].name, "NE");
 }
 
 void expect_error(const Session& session, const std::string& expected) {

@@ -13,6 +13,9 @@ namespace {
 
 constexpr int kDirections = 8;
 constexpr double kDegrees = 180.0 / CV_PI;
+// Horizons below a quarter of a degree are not kept (tan 0.25 degrees): no
+// bench lamp or useful relighting light is that low.
+constexpr float kLowestTangent = 0.0043633F;
 
 int wrap(int k) {
   return ((k % kDirections) + kDirections) % kDirections;
@@ -26,41 +29,61 @@ struct Events {
   cv::Mat opposing;   // CV_8UC1: a ridge of one of the other five lamps that stops the walk
 };
 
-cv::Mat disc(double radius) {
-  const int r = static_cast<int>(std::floor(radius));
-  cv::Mat kernel = cv::Mat::zeros(2 * r + 1, 2 * r + 1, CV_32FC1);
-  for (int y = -r; y <= r; ++y) {
-    for (int x = -r; x <= r; ++x) {
-      if (x * x + y * y <= radius * radius)
-        kernel.at<float>(y + r, x + r) = 1.0F;
+std::vector<cv::Point> ridge_pixels(const cv::Mat& ridge) {
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(ridge, pixels);
+  return pixels;
+}
+
+// The height of each of the own lamp's ridge pixels averaged with the ridge
+// pixels of its two neighbours within the radius (ridges are sparse: a loop
+// over them costs far less than filtering whole images).
+cv::Mat combined_heights(int k, const std::vector<LampRidges>& ridges, double radius) {
+  const LampRidges& own = ridges[static_cast<size_t>(k)];
+  cv::Mat out = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
+  const int reach = static_cast<int>(std::floor(radius));
+  const cv::Rect image({0, 0}, own.ridge.size());
+  for (const cv::Point& p : ridge_pixels(own.ridge)) {
+    double sum = 0.0;
+    int count = 0;
+    for (const int n : {k - 1, k, k + 1}) {
+      const LampRidges& r = ridges[static_cast<size_t>(wrap(n))];
+      for (int dr = -reach; dr <= reach; ++dr) {
+        for (int dc = -reach; dc <= reach; ++dc) {
+          const cv::Point q = p + cv::Point(dc, dr);
+          if (dr * dr + dc * dc > radius * radius || !image.contains(q) ||
+              !r.ridge.at<std::uint8_t>(q))
+            continue;
+          sum += r.height_mm.at<float>(q);
+          ++count;
+        }
+      }
     }
+    out.at<float>(p) = static_cast<float>(sum / std::max(count, 1));
   }
-  return kernel;
+  return out;
 }
 
 // A ridge one pixel wide and 8-connected can be crossed diagonally by a line
 // without a common pixel; grown by a 4-neighbour cross it cannot. The grown
 // pixels take the ridge's height and occluding point.
 void thicken(cv::Mat& mask, cv::Mat& height, cv::Mat& point) {
-  const cv::Mat source = mask.clone();
-  const cv::Mat h = height.clone();
-  const cv::Mat p = point.clone();
-  const int dc[] = {1, -1, 0, 0};
-  const int dr[] = {0, 0, 1, -1};
-  for (int row = 0; row < source.rows; ++row) {
-    for (int col = 0; col < source.cols; ++col) {
-      if (!source.at<std::uint8_t>(row, col))
+  const std::vector<cv::Point> source = ridge_pixels(mask);
+  const cv::Rect image({0, 0}, mask.size());
+  const cv::Mat original = mask.clone();
+  for (const cv::Point& p : source) {
+    const float h = height.at<float>(p);
+    const cv::Vec2f at = point.at<cv::Vec2f>(p);
+    for (const cv::Point d :
+         {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+      const cv::Point q = p + d;
+      if (!image.contains(q) || original.at<std::uint8_t>(q))
         continue;
-      for (int i = 0; i < 4; ++i) {
-        const int r = row + dr[i], c = col + dc[i];
-        if (r < 0 || c < 0 || r >= source.rows || c >= source.cols || source.at<std::uint8_t>(r, c))
-          continue;
-        if (mask.at<std::uint8_t>(r, c) && height.at<float>(r, c) >= h.at<float>(row, col))
-          continue;
-        mask.at<std::uint8_t>(r, c) = 255;
-        height.at<float>(r, c) = h.at<float>(row, col);
-        point.at<cv::Vec2f>(r, c) = p.at<cv::Vec2f>(row, col);
-      }
+      if (mask.at<std::uint8_t>(q) && height.at<float>(q) >= h)
+        continue;  // a higher neighbour grew here already
+      mask.at<std::uint8_t>(q) = 255;
+      height.at<float>(q) = h;
+      point.at<cv::Vec2f>(q) = at;
     }
   }
 }
@@ -74,25 +97,10 @@ cv::Mat thicken(const cv::Mat& mask) {
 Events direction_events(int k, const std::vector<LampShadows>& shadows,
                         const std::vector<LampRidges>& ridges, const HorizonParams& params) {
   const LampRidges& own = ridges[static_cast<size_t>(k)];
-  const cv::Mat kernel = disc(params.combine_radius_px);
-  cv::Mat sum = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
-  cv::Mat count = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
-  for (const int n : {k - 1, k, k + 1}) {
-    const LampRidges& r = ridges[static_cast<size_t>(wrap(n))];
-    cv::Mat on;
-    r.ridge.convertTo(on, CV_32FC1, 1.0 / 255.0);
-    cv::Mat s, c;
-    cv::filter2D(r.height_mm, s, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_CONSTANT);
-    cv::filter2D(on, c, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_CONSTANT);
-    sum += s;
-    count += c;
-  }
   Events e;
   e.valid = own.ridge.clone();
   e.point_mm = own.point_mm.clone();
-  e.height_mm = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
-  cv::divide(sum, cv::max(count, 1.0F), e.height_mm);
-  e.height_mm.setTo(0.0F, ~e.valid);
+  e.height_mm = combined_heights(k, ridges, params.combine_radius_px);
   thicken(e.valid, e.height_mm, e.point_mm);
 
   // Opposing ridges (lamps on the far side) stop the walk, except inside the
@@ -132,16 +140,24 @@ class LineState {
 
   // `toward` is the world direction of the walk; a ridge point behind the
   // pixel (the grown ridge pixels on the lamp's side) does not shadow it.
-  float elevation_deg(cv::Point2d here, cv::Point2d toward) const {
-    double best = 0.0;
-    for (const Ridge& r : ridges_) {
-      const cv::Point2d to_ridge(r.point[0] - here.x, r.point[1] - here.y);
-      if (to_ridge.dot(toward) <= 0.0)
+  // A ridge whose horizon has fallen below kLowest is forgotten, which keeps
+  // the per-pixel work to the few ridges that still matter.
+  float elevation_deg(cv::Point2d here, cv::Point2d toward) {
+    float best = 0.0F;
+    for (size_t i = 0; i < ridges_.size();) {
+      const Ridge& r = ridges_[i];
+      const float dx = r.point[0] - static_cast<float>(here.x);
+      const float dy = r.point[1] - static_cast<float>(here.y);
+      const float d = std::sqrt(dx * dx + dy * dy);
+      if (r.height < kLowestTangent * d) {
+        ridges_.erase(ridges_.begin() + static_cast<std::ptrdiff_t>(i));
         continue;
-      const double d = std::hypot(to_ridge.x, to_ridge.y);
-      best = std::max(best, std::atan2(static_cast<double>(r.height), d) * kDegrees);
+      }
+      if (dx * toward.x + dy * toward.y > 0.0)
+        best = std::max(best, std::atan2(r.height, d));
+      ++i;
     }
-    return static_cast<float>(best);
+    return best * static_cast<float>(kDegrees);
   }
 
  private:
@@ -215,15 +231,22 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
         h[static_cast<size_t>(k)] = maps[static_cast<size_t>(k)].elevation_deg.ptr<float>(row);
       for (int col = 0; col < size.width; ++col) {
         const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
+        float highest = 0.0F;
+        for (int k = 0; k < kDirections; ++k)
+          highest = std::max(highest, h[static_cast<size_t>(k)][col]);
+        // A lit pixel whose every horizon is below its lamp needs nothing.
+        const double highest_sine = std::sin((highest + margin_deg) / kDegrees);
         for (int k = 0; k < kDirections; ++k) {
           const LampShadows& s = shadows[static_cast<size_t>(k)];
           const bool cast = s.cast.at<std::uint8_t>(row, col) != 0;
           const bool lit =
               !cast && s.valid.at<std::uint8_t>(row, col) && !s.shadow.at<std::uint8_t>(row, col);
-          if (!cast && !lit)
+          if ((!cast && !lit) || (lit && highest == 0.0F))
             continue;
           const LampRay ray = lamp_ray(lamps_mm[static_cast<size_t>(k)], static_cast<float>(p.x),
                                        static_cast<float>(p.y));
+          if (lit && highest_sine < ray.direction[2])
+            continue;
           double azimuth = std::atan2(ray.direction[0], ray.direction[1]) * kDegrees;
           if (azimuth < 0.0)
             azimuth += 360.0;

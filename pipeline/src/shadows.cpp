@@ -84,7 +84,8 @@ double midpoint_threshold(const cv::Mat& ratio, const cv::Mat& has_ratio,
 // only within the plausible bounds, else the fallback.
 void choose_ratio_threshold(const cv::Mat& has_ratio, const ShadowParams& params,
                             LampShadows& out) {
-  const ShadowThreshold t = histogram_threshold(out.ratio, has_ratio, params.ratio_histogram);
+  out.ratio_histogram = histogram_threshold(out.ratio, has_ratio, params.ratio_histogram);
+  const ShadowThreshold& t = out.ratio_histogram;
   out.ratio_from_histogram =
       t.from_histogram && t.value >= params.min_ratio && t.value <= params.max_ratio;
   out.ratio_threshold =

@@ -9,9 +9,13 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 #include <system_error>
 
 #include "commands.hpp"
+#include "horizon/pipeline/debug_images.hpp"
+#include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/format_error.hpp"
 #include "horizon/pipeline/io/maps.hpp"
 #include "horizon/pipeline/io/session.hpp"
@@ -28,7 +32,22 @@ struct ProcessOptions {
   fs::path session;
   fs::path out;
   bool force = false;
+  bool debug = false;
 };
+
+// debug/ inside the staged maps folder: the per-lamp images and their summary.
+void write_debug(const fs::path& maps, const pipeline::PipelineResult& result) {
+  const fs::path folder = maps / "debug";
+  fs::create_directories(folder);
+  for (const pipeline::DebugImage& debug : pipeline::debug_images(result)) {
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", debug.image, png))
+      throw std::runtime_error("could not encode debug/" + debug.file);
+    pipeline::write_file_atomically(folder / debug.file, png);
+  }
+  pipeline::write_file_atomically(folder / "summary.json",
+                                  pipeline::debug_summary(result).dump(2) + "\n");
+}
 
 fs::path staging_folder(const fs::path& out) {
   const fs::path parent = fs::absolute(out).parent_path();
@@ -91,6 +110,8 @@ int run_process(const ProcessOptions& options) {
   const fs::path staged = staging_folder(options.out);
   try {
     pipeline::write_maps(staged, pipeline::to_maps(result, session, params, session_sha));
+    if (options.debug)
+      write_debug(staged, result);
     publish(staged, options.out);
   } catch (...) {
     std::error_code ignored;
@@ -115,6 +136,9 @@ void add_process_command(CLI::App& app, Action& run) {
       ->required();
   command->add_flag("--force", options->force,
                     "replace --out if it exists, once the new maps are complete");
+  command->add_flag("--debug", options->debug,
+                    "also write debug/: per lamp the shadow threshold, masks, cast/attached "
+                    "labels and ridges");
   command->callback([&run, options] { run = [options] { return run_process(*options); }; });
 }
 

@@ -43,12 +43,13 @@ struct ShadowParams {
 struct LampShadows {
   double ratio_threshold = 0.0;  // the threshold chosen on the ratio
   bool ratio_from_histogram = false;
-  ShadowThreshold grey;  // the paper's threshold, used where there is no normal
-  cv::Mat ratio;         // CV_32FC1 observed / predicted (0 where unknown)
-  cv::Mat shadow;        // CV_8UC1 255 = in shadow (attached or cast)
-  cv::Mat attached;      // CV_8UC1 255 = attached shadow
-  cv::Mat cast;          // CV_8UC1 255 = cast shadow, small regions dropped
-  cv::Mat valid;         // CV_8UC1 255 = the pixel could be classified
+  ShadowThreshold ratio_histogram;  // the histogram it was chosen on, for debug output
+  ShadowThreshold grey;             // the paper's threshold, used where there is no normal
+  cv::Mat ratio;                    // CV_32FC1 observed / predicted (0 where unknown)
+  cv::Mat shadow;                   // CV_8UC1 255 = in shadow (attached or cast)
+  cv::Mat attached;                 // CV_8UC1 255 = attached shadow
+  cv::Mat cast;                     // CV_8UC1 255 = cast shadow, small regions dropped
+  cv::Mat valid;                    // CV_8UC1 255 = the pixel could be classified
 };
 
 // `image` was lit by the lamp at `lamp_mm`.

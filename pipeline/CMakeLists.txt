@@ -9,7 +9,9 @@ target_link_libraries(horizon_pipeline
   PRIVATE OpenSSL::Crypto Threads::Threads horizon_warnings)
 
 # The per-pixel loops over the eight lamps are where the pipeline's time goes;
-# -O3 lets GCC vectorise them (RelWithDebInfo otherwise builds with -O2). Only
-# for those files: GCC 12 gives false -Wrestrict warnings in <string> at -O3.
-set_source_files_properties(src/normals.cpp src/reference.cpp PROPERTIES
+# -O3 lets GCC vectorise them (RelWithDebInfo otherwise builds with -O2), and the
+# integration baseline's per-pixel passes and sweeps. Only for those files:
+# GCC 12 gives false -Wrestrict warnings in <string> at -O3.
+set_source_files_properties(src/normals.cpp src/reference.cpp
+                            src/integrate.cpp src/height_horizons.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>")

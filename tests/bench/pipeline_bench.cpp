@@ -1,5 +1,6 @@
 // Pipeline benchmarks, steps 1-4 of DESIGN.md (geometry, linearisation and
-// reference correction, normals) on in-memory sessions at 2, 12 and 24 MP.
+// reference correction, normals) on in-memory sessions at 2, 12 and 24 MP, and
+// the normal-integration baseline (integrate.hpp) at 2 and 12 MP.
 // Run: build/default/tests/bench/pipeline_bench --benchmark_min_time=1
 // Figures and their reading: docs/performance.md.
 
@@ -9,6 +10,7 @@
 #include <memory>
 
 #include "analytic_bench.hpp"
+#include "horizon/pipeline/integrate.hpp"
 #include "horizon/pipeline/runner.hpp"
 
 namespace {
@@ -80,11 +82,55 @@ void BM_Steps1To4(benchmark::State& state) {
   set_pixels(state, session);
 }
 
+// The bump scene's exact normals, everywhere trusted, and their integral.
+struct IntegrationInput {
+  cv::Matx33d px_to_mm;
+  cv::Mat normals, valid, height;
+};
+
+const IntegrationInput& integration_input(int64_t megapixels) {
+  static std::map<int64_t, std::unique_ptr<IntegrationInput>> cache;
+  auto& slot = cache[megapixels];
+  if (!slot) {
+    const cv::Size size = frame_size(megapixels);
+    const cv::Matx33d h = testing::test_homography(size, 160.0 / size.width);
+    cv::Mat normals = testing::bump_scene(size, h).normals;
+    cv::Mat valid(size, CV_8UC1, cv::Scalar(255));
+    cv::Mat height = integrate_normals(normals, valid, h);
+    slot = std::make_unique<IntegrationInput>(IntegrationInput{h, normals, valid, height});
+  }
+  return *slot;
+}
+
+void set_pixels(benchmark::State& state, const cv::Mat& image) {
+  const auto pixels = static_cast<int64_t>(image.total());
+  state.SetItemsProcessed(state.iterations() * pixels);
+  state.counters["MP"] = static_cast<double>(pixels) / 1e6;
+}
+
+void BM_IntegrateNormals(benchmark::State& state) {
+  const IntegrationInput& input = integration_input(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(integrate_normals(input.normals, input.valid, input.px_to_mm));
+  set_pixels(state, input.normals);
+}
+
+// All eight directions.
+void BM_HorizonsFromHeights(benchmark::State& state) {
+  const IntegrationInput& input = integration_input(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(horizons_from_heights(input.height, input.px_to_mm));
+  set_pixels(state, input.height);
+}
+
 #define HORIZON_SIZES Arg(2)->Arg(12)->Arg(24)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_Geometry)->HORIZON_SIZES;
 BENCHMARK(BM_LineariseAndCorrectOneLamp)->HORIZON_SIZES;
 BENCHMARK(BM_Normals)->HORIZON_SIZES;
 BENCHMARK(BM_Steps1To4)->HORIZON_SIZES;
+#define HORIZON_BASELINE_SIZES Arg(2)->Arg(12)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK(BM_IntegrateNormals)->HORIZON_BASELINE_SIZES;
+BENCHMARK(BM_HorizonsFromHeights)->HORIZON_BASELINE_SIZES;
 
 }  // namespace
 

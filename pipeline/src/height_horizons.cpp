@@ -1,0 +1,171 @@
+// horizons_from_heights (integrate.hpp): exact horizons of a height field by
+// sweeps along parallel pixel lines, one upper convex hull per line.
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "horizon/pipeline/integrate.hpp"
+#include "plane_jacobian.hpp"
+
+namespace horizon::pipeline {
+namespace {
+
+// The lines of one azimuth. Each steps one pixel along the grid's major axis
+// toward the azimuth and round(slope * i) pixels along the minor axis, so the
+// lines are shifted copies of each other and every pixel lies on exactly one.
+struct SweepPlan {
+  bool major_is_col = true;
+  int major_len = 0, minor_len = 0;
+  bool reversed = false;             // index i is major coordinate major_len - 1 - i
+  bool ascending = true;             // the minor offsets never decrease along a line
+  std::vector<int> offset;           // minor offset at index i
+  std::vector<double> distance;      // mm toward the azimuth at index i
+  int first_line = 0, end_line = 0;  // minor coordinate of index 0, [first, end)
+};
+
+// One pixel step along a row (to the next column) or along a column.
+cv::Vec2d unit_step(bool to_next_col, double sign) {
+  return to_next_col ? cv::Vec2d(sign, 0.0) : cv::Vec2d(0.0, sign);
+}
+
+// Distances are the pixels' world offsets projected on the azimuth, not the
+// count of steps: a line that steps sideways now and then (any direction off
+// the grid's axes and diagonals) then still sees a tilted plane at its true
+// slope. Where the grid is too anisotropic for that to grow monotonically,
+// the steps' own length is used instead.
+void fill_distances(SweepPlan& plan, const cv::Matx22d& j, const cv::Vec2d& dir, double slope) {
+  const double sign = plan.reversed ? -1.0 : 1.0;
+  const cv::Vec2d major_mm = j * unit_step(plan.major_is_col, sign);
+  const cv::Vec2d minor_mm = j * unit_step(!plan.major_is_col, 1.0);
+  const double along_major = major_mm.dot(dir), along_minor = minor_mm.dot(dir);
+  const double per_step = cv::norm(major_mm + slope * minor_mm);
+  bool monotonic = true;
+  for (std::size_t i = 0; i < plan.offset.size(); ++i) {
+    plan.distance[i] = static_cast<double>(i) * along_major + plan.offset[i] * along_minor;
+    monotonic = monotonic && (i == 0 || plan.distance[i] > plan.distance[i - 1]);
+  }
+  if (!monotonic) {
+    for (std::size_t i = 0; i < plan.offset.size(); ++i)
+      plan.distance[i] = static_cast<double>(i) * per_step;
+  }
+}
+
+SweepPlan plan_sweep(double azimuth_deg, const cv::Matx22d& j, cv::Size size) {
+  const double a = azimuth_deg * std::numbers::pi / 180.0;
+  const cv::Vec2d dir(std::sin(a), std::cos(a));
+  const cv::Vec2d px = j.inv() * dir;  // (col, row) per mm toward the azimuth
+  SweepPlan plan;
+  plan.major_is_col = std::abs(px[0]) >= std::abs(px[1]);
+  const double major = plan.major_is_col ? px[0] : px[1];
+  double slope = (plan.major_is_col ? px[1] : px[0]) / std::abs(major);
+  if (std::abs(slope - std::round(slope)) < 1e-9)
+    slope = std::round(slope);  // the axes and diagonals exactly, without rounding jitter
+  plan.reversed = major < 0;
+  plan.ascending = slope >= 0;
+  plan.major_len = plan.major_is_col ? size.width : size.height;
+  plan.minor_len = plan.major_is_col ? size.height : size.width;
+  const auto n = static_cast<std::size_t>(plan.major_len);
+  plan.offset.resize(n);
+  plan.distance.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    plan.offset[i] = static_cast<int>(std::lround(slope * static_cast<double>(i)));
+  const auto [lo, hi] = std::minmax_element(plan.offset.begin(), plan.offset.end());
+  plan.first_line = -*hi;
+  plan.end_line = plan.minor_len - *lo;
+  fill_distances(plan, j, dir, slope);
+  return plan;
+}
+
+struct Sample {
+  double s;  // mm toward the azimuth
+  double h;
+};
+
+// The steepest rise from a new sample (behind all others) to the upper convex
+// hull of those ahead, the nearest last. Hull points under the segment from the
+// new sample to the next one are inside the new hull, so they go for good.
+double tangent(std::vector<Sample>& hull, const Sample& here) {
+  while (hull.size() >= 2) {
+    const Sample& nearer = hull[hull.size() - 1];
+    const Sample& farther = hull[hull.size() - 2];
+    if ((nearer.h - here.h) * (farther.s - here.s) > (farther.h - here.h) * (nearer.s - here.s))
+      break;
+    hull.pop_back();
+  }
+  if (hull.empty())
+    return 0.0;
+  return std::max(0.0, (hull.back().h - here.h) / (hull.back().s - here.s));
+}
+
+// A view of one image as (major, minor) coordinates.
+struct Grid {
+  std::ptrdiff_t major_stride, minor_stride;
+
+  Grid(const cv::Mat& m, bool major_is_col)
+      : major_stride(major_is_col ? 1 : static_cast<std::ptrdiff_t>(m.step1())),
+        minor_stride(major_is_col ? static_cast<std::ptrdiff_t>(m.step1()) : 1) {}
+  std::ptrdiff_t at(int major, int minor) const {
+    return major * major_stride + minor * minor_stride;
+  }
+};
+
+// The index range [lo, hi) of line `line` that lies on the grid.
+std::pair<int, int> line_extent(const SweepPlan& plan, int line) {
+  const auto& off = plan.offset;
+  auto index = [&](auto pred) {
+    return static_cast<int>(std::partition_point(off.begin(), off.end(), pred) - off.begin());
+  };
+  const int below = -line, above = plan.minor_len - line;  // offsets in [below, above) are on it
+  if (plan.ascending)
+    return {index([&](int o) { return o < below; }), index([&](int o) { return o < above; })};
+  return {index([&](int o) { return o >= above; }), index([&](int o) { return o >= below; })};
+}
+
+void sweep_line(const SweepPlan& plan, int line, const cv::Mat& height, cv::Mat& out,
+                std::vector<Sample>& hull) {
+  const Grid in(height, plan.major_is_col), to(out, plan.major_is_col);
+  const float* h = height.ptr<float>();
+  float* deg = out.ptr<float>();
+  const auto [lo, hi] = line_extent(plan, line);
+  hull.clear();
+  for (int i = hi - 1; i >= lo; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int major = plan.reversed ? plan.major_len - 1 - i : i;
+    const int minor = line + plan.offset[k];
+    const Sample here{plan.distance[k], h[in.at(major, minor)]};
+    deg[to.at(major, minor)] =
+        static_cast<float>(std::atan(tangent(hull, here)) * (180.0 / std::numbers::pi));
+    hull.push_back(here);
+  }
+}
+
+cv::Mat horizon_toward(const cv::Mat& height, const SweepPlan& plan) {
+  cv::Mat out(height.size(), CV_32FC1);
+  cv::parallel_for_(cv::Range(plan.first_line, plan.end_line), [&](const cv::Range& lines) {
+    std::vector<Sample> hull;
+    hull.reserve(static_cast<std::size_t>(plan.major_len));
+    for (int line = lines.start; line < lines.end; ++line)
+      sweep_line(plan, line, height, out, hull);
+  });
+  return out;
+}
+
+}  // namespace
+
+std::array<cv::Mat, 8> horizons_from_heights(const cv::Mat& height_mm,
+                                             const cv::Matx33d& px_to_mm) {
+  if (height_mm.type() != CV_32FC1 || height_mm.empty())
+    throw std::invalid_argument("horizons_from_heights needs a non-empty CV_32FC1 height map");
+  const cv::Matx22d j = detail::centre_jacobian(px_to_mm, height_mm.size());
+  std::array<cv::Mat, 8> horizons;
+  for (std::size_t k = 0; k < horizons.size(); ++k) {
+    const double azimuth = 45.0 * static_cast<double>(k);
+    horizons[k] = horizon_toward(height_mm, plan_sweep(azimuth, j, height_mm.size()));
+  }
+  return horizons;
+}
+
+}  // namespace horizon::pipeline

@@ -2,6 +2,7 @@
 // sweeps along parallel pixel lines, one upper convex hull per line.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -58,7 +59,9 @@ SweepPlan plan_sweep(double azimuth_deg, const cv::Matx22d& j, cv::Size size) {
   const cv::Vec2d dir(std::sin(a), std::cos(a));
   const cv::Vec2d px = j.inv() * dir;  // (col, row) per mm toward the azimuth
   SweepPlan plan;
-  plan.major_is_col = std::abs(px[0]) >= std::abs(px[1]);
+  // Ties (the diagonals of a square grid) go to the rows, so a block of lines
+  // reads neighbouring pixels of one row at each step.
+  plan.major_is_col = std::abs(px[0]) > std::abs(px[1]) * (1.0 + 1e-9);
   const double major = plan.major_is_col ? px[0] : px[1];
   double slope = (plan.major_is_col ? px[1] : px[0]) / std::abs(major);
   if (std::abs(slope - std::round(slope)) < 1e-9)
@@ -124,31 +127,62 @@ std::pair<int, int> line_extent(const SweepPlan& plan, int line) {
   return {index([&](int o) { return o >= above; }), index([&](int o) { return o >= below; })};
 }
 
-void sweep_line(const SweepPlan& plan, int line, const cv::Mat& height, cv::Mat& out,
-                std::vector<Sample>& hull) {
+// atan(t) in degrees for t >= 0, within 1e-5 degrees (Abramowitz and Stegun
+// 4.4.49 on [0, 1], reflected beyond): libm's atanf took a third of the sweep.
+float atan_deg(float t) {
+  const bool beyond = t > 1.0f;
+  const float x = beyond ? 1.0f / t : t;
+  const float x2 = x * x;
+  float p = 0.0028662257f;
+  for (const float a : {-0.0161657367f, 0.0429096138f, -0.0752896400f, 0.1065626393f,
+                        -0.1420889944f, 0.1999355085f, -0.3333314528f, 1.0f})
+    p = p * x2 + a;
+  const float rad = x * p;
+  return (beyond ? std::numbers::pi_v<float> / 2 - rad : rad) *
+         (180.0f / std::numbers::pi_v<float>);
+}
+
+// Neighbouring lines are swept together, a step of each in turn, so each step
+// reads a few cache lines however the lines run through memory.
+constexpr int kLinesPerBlock = 32;
+
+void sweep_block(const SweepPlan& plan, int first_line, const cv::Mat& height, cv::Mat& out,
+                 std::vector<std::vector<Sample>>& hulls) {
   const Grid in(height, plan.major_is_col), to(out, plan.major_is_col);
   const float* h = height.ptr<float>();
   float* deg = out.ptr<float>();
-  const auto [lo, hi] = line_extent(plan, line);
-  hull.clear();
-  for (int i = hi - 1; i >= lo; --i) {
+  const int count = std::min(kLinesPerBlock, plan.end_line - first_line);
+  std::array<std::pair<int, int>, kLinesPerBlock> extent;
+  int top = 0, bottom = plan.major_len;
+  for (int b = 0; b < count; ++b) {
+    extent[static_cast<std::size_t>(b)] = line_extent(plan, first_line + b);
+    top = std::max(top, extent[static_cast<std::size_t>(b)].second);
+    bottom = std::min(bottom, extent[static_cast<std::size_t>(b)].first);
+    hulls[static_cast<std::size_t>(b)].clear();
+  }
+  for (int i = top - 1; i >= bottom; --i) {
     const auto k = static_cast<std::size_t>(i);
     const int major = plan.reversed ? plan.major_len - 1 - i : i;
-    const int minor = line + plan.offset[k];
-    const Sample here{plan.distance[k], h[in.at(major, minor)]};
-    deg[to.at(major, minor)] =
-        static_cast<float>(std::atan(tangent(hull, here)) * (180.0 / std::numbers::pi));
-    hull.push_back(here);
+    const int minor = first_line + plan.offset[k];
+    for (int b = 0; b < count; ++b) {
+      const auto [lo, hi] = extent[static_cast<std::size_t>(b)];
+      if (i < lo || i >= hi)
+        continue;
+      auto& hull = hulls[static_cast<std::size_t>(b)];
+      const Sample here{plan.distance[k], h[in.at(major, minor + b)]};
+      deg[to.at(major, minor + b)] = atan_deg(static_cast<float>(tangent(hull, here)));
+      hull.push_back(here);
+    }
   }
 }
 
 cv::Mat horizon_toward(const cv::Mat& height, const SweepPlan& plan) {
   cv::Mat out(height.size(), CV_32FC1);
-  cv::parallel_for_(cv::Range(plan.first_line, plan.end_line), [&](const cv::Range& lines) {
-    std::vector<Sample> hull;
-    hull.reserve(static_cast<std::size_t>(plan.major_len));
-    for (int line = lines.start; line < lines.end; ++line)
-      sweep_line(plan, line, height, out, hull);
+  const int blocks = (plan.end_line - plan.first_line + kLinesPerBlock - 1) / kLinesPerBlock;
+  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
+    std::vector<std::vector<Sample>> hulls(kLinesPerBlock);
+    for (int block = range.start; block < range.end; ++block)
+      sweep_block(plan, plan.first_line + block * kLinesPerBlock, height, out, hulls);
   });
   return out;
 }

@@ -26,7 +26,7 @@ void gradient_of(const cv::Vec3f& n, const cv::Matx22d& j, float& per_col, float
                  float& weight) {
   per_col = per_row = weight = 0.0f;
   const double nx = n[0], ny = n[1], nz = n[2];
-  const double lateral = std::hypot(nx, ny);
+  const double lateral = std::sqrt(nx * nx + ny * ny);
   if (!std::isfinite(nx) || !std::isfinite(ny) || !std::isfinite(nz) || (nz <= 0 && lateral == 0))
     return;
   // A normal at or past the horizontal is a wall: the steepest slope allowed.
@@ -130,30 +130,29 @@ std::vector<double> laplacian_eigenvalues(int n) {
   return lambda;
 }
 
-// Solves laplacian(h) = div with Neumann boundaries; `div` is overwritten.
+// Solves laplacian(h) = div with Neumann boundaries, in place: `div` becomes h.
 // The spectrum is kept transposed between the two passes, which saves two
 // transposes; the constant term is dropped (mean 0).
-cv::Mat solve_poisson_neumann(cv::Mat& div) {
-  cv::Mat a, t;
-  dct_rows(div, a, 0);
-  transpose_parallel(a, t);
-  dct_rows(t, div, 0);  // div now holds the spectrum, indexed (col freq, row freq)
-  const std::vector<double> col_freq = laplacian_eigenvalues(div.rows);
-  const std::vector<double> row_freq = laplacian_eigenvalues(div.cols);
-  cv::parallel_for_(cv::Range(0, div.rows), [&](const cv::Range& range) {
+void solve_poisson_neumann(cv::Mat& div) {
+  cv::Mat t;
+  dct_rows(div, div, 0);
+  transpose_parallel(div, t);
+  dct_rows(t, t, 0);  // the spectrum, indexed (column frequency, row frequency)
+  const std::vector<double> col_freq = laplacian_eigenvalues(t.rows);
+  const std::vector<double> row_freq = laplacian_eigenvalues(t.cols);
+  cv::parallel_for_(cv::Range(0, t.rows), [&](const cv::Range& range) {
     for (int l = range.start; l < range.end; ++l) {
-      auto* s = div.ptr<float>(l);
-      for (int k = 0; k < div.cols; ++k) {
+      auto* s = t.ptr<float>(l);
+      for (int k = 0; k < t.cols; ++k) {
         const double lambda =
             col_freq[static_cast<std::size_t>(l)] + row_freq[static_cast<std::size_t>(k)];
         s[k] = lambda == 0.0 ? 0.0f : static_cast<float>(s[k] / lambda);
       }
     }
   });
-  dct_rows(div, t, cv::DCT_INVERSE);
-  transpose_parallel(t, a);
-  dct_rows(a, t, cv::DCT_INVERSE);
-  return t;
+  dct_rows(t, t, cv::DCT_INVERSE);
+  transpose_parallel(t, div);
+  dct_rows(div, div, cv::DCT_INVERSE);
 }
 
 int even_fast_size(int n) {
@@ -171,7 +170,8 @@ cv::Mat integrate_normals(const cv::Mat& normals, const cv::Mat& valid,
   const cv::Matx22d j = detail::centre_jacobian(px_to_mm, normals.size());
   const PixelGradients g = pixel_gradients(normals, valid, j);
   cv::Mat div = divergence(g, {even_fast_size(normals.cols), even_fast_size(normals.rows)});
-  cv::Mat height = solve_poisson_neumann(div)(cv::Rect(0, 0, normals.cols, normals.rows)).clone();
+  solve_poisson_neumann(div);
+  cv::Mat height = div(cv::Rect(0, 0, normals.cols, normals.rows)).clone();
   height -= cv::mean(height)[0];
   return height;
 }

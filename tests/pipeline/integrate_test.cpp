@@ -94,8 +94,8 @@ TEST(IntegrateNormals, TiltedPlaneComesOutAsThePlane) {
   ASSERT_EQ(height.size(), kGrid);
   EXPECT_NEAR(cv::mean(height)[0], 0.0, 1e-5);
   const cv::Vec3d plane = fit_plane(height, h);
-  EXPECT_NEAR(plane[0], 0.2, 1e-3);   // dh/dx, mm per mm
-  EXPECT_NEAR(plane[1], -0.1, 1e-3);  // dh/dy
+  EXPECT_NEAR(plane[0], 0.2, 1e-4);   // dh/dx, mm per mm
+  EXPECT_NEAR(plane[1], -0.1, 1e-4);  // dh/dy
   // Eastward uphill: heights grow with the column; northward downhill: they
   // grow with the row (rows run south).
   EXPECT_GT(height.at<float>(60, 160), height.at<float>(60, 0) + 3.0f);
@@ -108,8 +108,8 @@ TEST(IntegrateNormals, UsesTheHomographysAxesWhenTheBoardIsTurned) {
   const cv::Matx33d h = rotated_homography(kGrid, 30.0);
   const cv::Mat normals = normals_of([](double, double) { return cv::Vec2d(0.2, -0.1); }, kGrid, h);
   const cv::Vec3d plane = fit_plane(integrate_normals(normals, all_valid(kGrid), h), h);
-  EXPECT_NEAR(plane[0], 0.2, 1e-3);
-  EXPECT_NEAR(plane[1], -0.1, 1e-3);
+  EXPECT_NEAR(plane[0], 0.2, 1e-4);
+  EXPECT_NEAR(plane[1], -0.1, 1e-4);
 }
 
 // A Gaussian bump 1.5 mm tall (sigma 1.5 mm), off centre to the north-east so
@@ -129,7 +129,7 @@ TEST(IntegrateNormals, RecoversAGaussianBumpRightSideUp) {
   const cv::Matx33d h = sim_homography(size, 0.05);
   const cv::Mat height = integrate_normals(normals_of(bump_gradient, size, h), all_valid(size), h);
   const cv::Mat truth = heights_of(bump, size, h);
-  EXPECT_LT(rms_difference(height, truth) / 1.5, 0.01);
+  EXPECT_LT(rms_difference(height, truth) / 1.5, 1e-3);  // measured 2e-5
 
   cv::Point peak;
   cv::minMaxLoc(height, nullptr, nullptr, nullptr, &peak);
@@ -261,7 +261,22 @@ TEST(Baseline, IntegratedBumpCastsNearlyTheTrueHorizons) {
   const std::array<cv::Mat, 8> estimated = horizons_from_heights(height, h);
   const std::array<cv::Mat, 8> truth = horizons_from_heights(heights_of(bump, size, h), h);
   for (std::size_t k = 0; k < 8; ++k)
-    EXPECT_LT(cv::mean(cv::abs(estimated[k] - truth[k]))[0], 0.5) << "direction " << k;
+    EXPECT_LT(cv::mean(cv::abs(estimated[k] - truth[k]))[0], 0.01) << "direction " << k;
+}
+
+// What the paper argues: a 2 mm step is one column of wall to the normals,
+// clamped at 80 degrees, so it integrates to under a third of its height and
+// casts a far shorter shadow.
+TEST(Baseline, FlattensAStepTheNormalsCannotDescribe) {
+  const cv::Matx33d h = sim_homography(kGrid);
+  cv::Mat normals(kGrid, CV_32FC3, cv::Scalar(0.0f, 0.0f, 1.0f));
+  normals.col(100).setTo(cv::Scalar(-1.0f, 0.0f, 0.0f));  // the wall faces west
+  const cv::Mat height = integrate_normals(normals, all_valid(kGrid), h);
+  const float rise = height.at<float>(60, 110) - height.at<float>(60, 90);
+  EXPECT_NEAR(rise, 0.1 * std::tan(80.0 * std::numbers::pi / 180.0), 0.01);
+  const std::array<cv::Mat, 8> horizons = horizons_from_heights(height, h);
+  const float true_e = static_cast<float>(deg(std::atan(2.0 / 1.0)));  // 1 mm west of the edge
+  EXPECT_LT(horizons[2].at<float>(60, 90), true_e / 2);
 }
 
 }  // namespace

@@ -174,7 +174,7 @@ TEST(IntegrateNormals, RejectsTheWrongTypes) {
 const std::array<cv::Point, 8> kToward{
     {{0, -1}, {1, -1}, {1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}}};
 
-TEST(HorizonsFromHeights, AThinPillarShadowsAlongEachDirection) {
+TEST(IntegrateHorizonsFromHeights, AThinPillarShadowsAlongEachDirection) {
   const cv::Size size{201, 201};
   const cv::Matx33d h = sim_homography(size);
   cv::Mat height = cv::Mat::zeros(size, CV_32FC1);
@@ -204,7 +204,7 @@ double max_error_in(const cv::Mat& horizon, const cv::Rect& roi, double expected
   return worst;
 }
 
-TEST(HorizonsFromHeights, ATiltedPlaneRisesAtItsSlopeUphillOnly) {
+TEST(IntegrateHorizonsFromHeights, ATiltedPlaneRisesAtItsSlopeUphillOnly) {
   const cv::Size size{161, 121};
   const cv::Matx33d h = sim_homography(size);
   const double slope = std::tan(30.0 * std::numbers::pi / 180.0);  // rising northward
@@ -222,7 +222,7 @@ TEST(HorizonsFromHeights, ATiltedPlaneRisesAtItsSlopeUphillOnly) {
   EXPECT_LT(max_error_in(horizons[0], cv::Rect(0, 0, size.width, 1), 0.0), 1e-6);
 }
 
-TEST(HorizonsFromHeights, AStepEdgeShadowsTheLowSide) {
+TEST(IntegrateHorizonsFromHeights, AStepEdgeShadowsTheLowSide) {
   const cv::Size size{161, 121};
   const cv::Matx33d h = sim_homography(size);
   const cv::Mat height = heights_of([](double x, double) { return x > 1.0 ? 2.0 : 0.0; }, size, h);
@@ -241,7 +241,7 @@ TEST(HorizonsFromHeights, AStepEdgeShadowsTheLowSide) {
               0.01);
 }
 
-TEST(HorizonsFromHeights, FollowsTheAzimuthOnATurnedGrid) {
+TEST(IntegrateHorizonsFromHeights, FollowsTheAzimuthOnATurnedGrid) {
   // At 20 degrees the lines step sideways now and then; distances projected on
   // the azimuth keep a plane exact.
   const cv::Size size{161, 121};
@@ -254,7 +254,7 @@ TEST(HorizonsFromHeights, FollowsTheAzimuthOnATurnedGrid) {
   EXPECT_LT(max_error_in(horizons[4], inner, 0.0), 1e-6);
 }
 
-TEST(Baseline, IntegratedBumpCastsNearlyTheTrueHorizons) {
+TEST(IntegrateBaseline, IntegratedBumpCastsNearlyTheTrueHorizons) {
   const cv::Size size{321, 241};
   const cv::Matx33d h = sim_homography(size, 0.05);
   const cv::Mat height = integrate_normals(normals_of(bump_gradient, size, h), all_valid(size), h);
@@ -267,7 +267,7 @@ TEST(Baseline, IntegratedBumpCastsNearlyTheTrueHorizons) {
 // What the paper argues: a 2 mm step is one column of wall to the normals,
 // clamped at 80 degrees, so it integrates to under a third of its height and
 // casts a far shorter shadow.
-TEST(Baseline, FlattensAStepTheNormalsCannotDescribe) {
+TEST(IntegrateBaseline, FlattensAStepTheNormalsCannotDescribe) {
   const cv::Matx33d h = sim_homography(kGrid);
   cv::Mat normals(kGrid, CV_32FC3, cv::Scalar(0.0f, 0.0f, 1.0f));
   normals.col(100).setTo(cv::Scalar(-1.0f, 0.0f, 0.0f));  // the wall faces west

@@ -15,43 +15,27 @@ namespace horizon::pipeline {
 namespace {
 
 // The lines of one azimuth. Each steps one pixel along the grid's major axis
-// toward the azimuth and round(slope * i) pixels along the minor axis, so the
-// lines are shifted copies of each other and every pixel lies on exactly one.
+// toward the azimuth and `slope` pixels along the minor axis. A line samples
+// the heights exactly on itself, interpolated between the two pixels across
+// it, and writes its horizons to the nearest pixels, round(slope * i) across:
+// the lines are shifted copies of each other and every pixel gets exactly one
+// value, from a point at most half a pixel across the line from it. On the
+// grid's axes and diagonals (slope 0 or +-1) the samples are the pixels.
 struct SweepPlan {
   bool major_is_col = true;
   int major_len = 0, minor_len = 0;
   bool reversed = false;             // index i is major coordinate major_len - 1 - i
   bool ascending = true;             // the minor offsets never decrease along a line
-  std::vector<int> offset;           // minor offset at index i
-  std::vector<double> distance;      // mm toward the azimuth at index i
+  std::vector<int> offset;           // minor offset of the pixel written at index i
+  std::vector<int> below;            // floor(slope * i): the pixel sampled at index i...
+  std::vector<float> across;         // ...and the weight of the next one across
+  double step_mm = 0;                // the world length of one step
   int first_line = 0, end_line = 0;  // minor coordinate of index 0, [first, end)
 };
 
 // One pixel step along a row (to the next column) or along a column.
 cv::Vec2d unit_step(bool to_next_col, double sign) {
   return to_next_col ? cv::Vec2d(sign, 0.0) : cv::Vec2d(0.0, sign);
-}
-
-// Distances are the pixels' world offsets projected on the azimuth, not the
-// count of steps: a line that steps sideways now and then (any direction off
-// the grid's axes and diagonals) then still sees a tilted plane at its true
-// slope. Where the grid is too anisotropic for that to grow monotonically,
-// the steps' own length is used instead.
-void fill_distances(SweepPlan& plan, const cv::Matx22d& j, const cv::Vec2d& dir, double slope) {
-  const double sign = plan.reversed ? -1.0 : 1.0;
-  const cv::Vec2d major_mm = j * unit_step(plan.major_is_col, sign);
-  const cv::Vec2d minor_mm = j * unit_step(!plan.major_is_col, 1.0);
-  const double along_major = major_mm.dot(dir), along_minor = minor_mm.dot(dir);
-  const double per_step = cv::norm(major_mm + slope * minor_mm);
-  bool monotonic = true;
-  for (std::size_t i = 0; i < plan.offset.size(); ++i) {
-    plan.distance[i] = static_cast<double>(i) * along_major + plan.offset[i] * along_minor;
-    monotonic = monotonic && (i == 0 || plan.distance[i] > plan.distance[i - 1]);
-  }
-  if (!monotonic) {
-    for (std::size_t i = 0; i < plan.offset.size(); ++i)
-      plan.distance[i] = static_cast<double>(i) * per_step;
-  }
 }
 
 SweepPlan plan_sweep(double azimuth_deg, const cv::Matx22d& j, cv::Size size) {
@@ -72,13 +56,20 @@ SweepPlan plan_sweep(double azimuth_deg, const cv::Matx22d& j, cv::Size size) {
   plan.minor_len = plan.major_is_col ? size.height : size.width;
   const auto n = static_cast<std::size_t>(plan.major_len);
   plan.offset.resize(n);
-  plan.distance.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    plan.offset[i] = static_cast<int>(std::lround(slope * static_cast<double>(i)));
+  plan.below.resize(n);
+  plan.across.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double minor = slope * static_cast<double>(i);
+    plan.offset[i] = static_cast<int>(std::lround(minor));
+    plan.below[i] = static_cast<int>(std::floor(minor));
+    plan.across[i] = static_cast<float>(minor - std::floor(minor));
+  }
   const auto [lo, hi] = std::minmax_element(plan.offset.begin(), plan.offset.end());
   plan.first_line = -*hi;
   plan.end_line = plan.minor_len - *lo;
-  fill_distances(plan, j, dir, slope);
+  const double sign = plan.reversed ? -1.0 : 1.0;
+  plan.step_mm = cv::norm(
+      j * (unit_step(plan.major_is_col, sign) + slope * unit_step(!plan.major_is_col, 1.0)));
   return plan;
 }
 
@@ -152,6 +143,7 @@ void sweep_block(const SweepPlan& plan, int first_line, const cv::Mat& height, c
   const float* h = height.ptr<float>();
   float* deg = out.ptr<float>();
   const int count = std::min(kLinesPerBlock, plan.end_line - first_line);
+  const int last_pair = std::max(0, plan.minor_len - 2);  // the first of the two pixels sampled
   std::array<std::pair<int, int>, kLinesPerBlock> extent;
   int top = 0, bottom = plan.major_len;
   for (int b = 0; b < count; ++b) {
@@ -164,12 +156,19 @@ void sweep_block(const SweepPlan& plan, int first_line, const cv::Mat& height, c
     const auto k = static_cast<std::size_t>(i);
     const int major = plan.reversed ? plan.major_len - 1 - i : i;
     const int minor = first_line + plan.offset[k];
+    const int sampled = first_line + plan.below[k];
+    const float w = plan.across[k];
     for (int b = 0; b < count; ++b) {
       const auto [lo, hi] = extent[static_cast<std::size_t>(b)];
       if (i < lo || i >= hi)
         continue;
       auto& hull = hulls[static_cast<std::size_t>(b)];
-      const Sample here{plan.distance[k], h[in.at(major, minor + b)]};
+      // At the grid's edge the pair moves inside and the height is extrapolated.
+      const int q = std::clamp(sampled + b, 0, last_pair);
+      const float t = static_cast<float>(sampled + b - q) + w;
+      const float h0 = h[in.at(major, q)];
+      const float h1 = plan.minor_len < 2 ? h0 : h[in.at(major, q + 1)];
+      const Sample here{static_cast<double>(i) * plan.step_mm, h0 + t * (h1 - h0)};
       deg[to.at(major, minor + b)] = atan_deg(static_cast<float>(tangent(hull, here)));
       hull.push_back(here);
     }

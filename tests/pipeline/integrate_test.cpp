@@ -242,16 +242,19 @@ TEST(IntegrateHorizonsFromHeights, AStepEdgeShadowsTheLowSide) {
 }
 
 TEST(IntegrateHorizonsFromHeights, FollowsTheAzimuthOnATurnedGrid) {
-  // At 20 degrees the lines step sideways now and then; distances projected on
-  // the azimuth keep a plane exact.
+  // At 20 degrees the lines run between pixel centres; heights interpolated
+  // across them keep a plane exact.
   const cv::Size size{161, 121};
   const cv::Matx33d h = rotated_homography(size, 20.0);
   const double slope = std::tan(30.0 * std::numbers::pi / 180.0);
   const std::array<cv::Mat, 8> horizons =
       horizons_from_heights(heights_of([&](double, double y) { return slope * y; }, size, h), h);
   const cv::Rect inner(20, 20, size.width - 40, size.height - 40);
-  EXPECT_LT(max_error_in(horizons[0], inner, 30.0), 0.01);
-  EXPECT_LT(max_error_in(horizons[4], inner, 0.0), 1e-6);
+  for (std::size_t k = 0; k < 8; ++k) {
+    const double rise = slope * std::cos(static_cast<double>(k) * std::numbers::pi / 4);
+    EXPECT_LT(max_error_in(horizons[k], inner, deg(std::atan(std::max(0.0, rise)))), 0.01)
+        << "direction " << k;
+  }
 }
 
 TEST(IntegrateBaseline, IntegratedBumpCastsNearlyTheTrueHorizons) {

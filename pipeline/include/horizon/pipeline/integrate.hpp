@@ -27,8 +27,8 @@ cv::Mat integrate_normals(const cv::Mat& normals, const cv::Mat& valid,
 // nothing rises ahead or the image ends. By sweeps along parallel pixel lines
 // with an upper convex hull per line: cost proportional to pixels x
 // directions. Exact on the grid's axes and diagonals; on a grid turned against
-// the world axes the lines step sideways and see pixels up to half a pixel off
-// the ray. Throws std::invalid_argument on another type.
+// the world axes the lines sample heights interpolated across them. Throws
+// std::invalid_argument on another type.
 std::array<cv::Mat, 8> horizons_from_heights(const cv::Mat& height_mm, const cv::Matx33d& px_to_mm);
 
 }  // namespace horizon::pipeline

@@ -133,6 +133,15 @@ float atan_deg(float t) {
          (180.0f / std::numbers::pi_v<float>);
 }
 
+// The height at `w` of the way from pixel `below` to the next across the line;
+// at the grid's edge the pair moves inside and the height is extrapolated.
+float across_line(const float* h, const Grid& in, int major, int below, float w, int minor_len) {
+  const int q = std::clamp(below, 0, std::max(0, minor_len - 2));
+  const float h0 = h[in.at(major, q)];
+  const float h1 = minor_len < 2 ? h0 : h[in.at(major, q + 1)];
+  return h0 + (static_cast<float>(below - q) + w) * (h1 - h0);
+}
+
 // Neighbouring lines are swept together, a step of each in turn, so each step
 // reads a few cache lines however the lines run through memory.
 constexpr int kLinesPerBlock = 32;
@@ -143,7 +152,6 @@ void sweep_block(const SweepPlan& plan, int first_line, const cv::Mat& height, c
   const float* h = height.ptr<float>();
   float* deg = out.ptr<float>();
   const int count = std::min(kLinesPerBlock, plan.end_line - first_line);
-  const int last_pair = std::max(0, plan.minor_len - 2);  // the first of the two pixels sampled
   std::array<std::pair<int, int>, kLinesPerBlock> extent;
   int top = 0, bottom = plan.major_len;
   for (int b = 0; b < count; ++b) {
@@ -163,12 +171,9 @@ void sweep_block(const SweepPlan& plan, int first_line, const cv::Mat& height, c
       if (i < lo || i >= hi)
         continue;
       auto& hull = hulls[static_cast<std::size_t>(b)];
-      // At the grid's edge the pair moves inside and the height is extrapolated.
-      const int q = std::clamp(sampled + b, 0, last_pair);
-      const float t = static_cast<float>(sampled + b - q) + w;
-      const float h0 = h[in.at(major, q)];
-      const float h1 = plan.minor_len < 2 ? h0 : h[in.at(major, q + 1)];
-      const Sample here{static_cast<double>(i) * plan.step_mm, h0 + t * (h1 - h0)};
+      const Sample here{static_cast<double>(i) * plan.step_mm,
+                        w == 0.0f ? h[in.at(major, minor + b)]
+                                  : across_line(h, in, major, sampled + b, w, plan.minor_len)};
       deg[to.at(major, minor + b)] = atan_deg(static_cast<float>(tangent(hull, here)));
       hull.push_back(here);
     }

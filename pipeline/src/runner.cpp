@@ -111,6 +111,27 @@ nlohmann::json to_json(const PipelineParams& p) {
         {"shadow_fraction", p.normals.shadow_fraction},
         {"shadow_ratio", p.normals.shadow_ratio},
         {"min_cosine", p.normals.min_cosine}}},
+      {"shadows",
+       {{"ratio_range", p.shadows.ratio_range},
+        {"min_shadow_fraction", p.shadows.min_shadow_fraction},
+        {"fallback_ratio", p.shadows.fallback_ratio},
+        {"min_ratio", p.shadows.min_ratio},
+        {"max_ratio", p.shadows.max_ratio},
+        {"attached_max_cosine", p.shadows.attached_max_cosine},
+        {"min_cast_area_px", p.shadows.min_cast_area_px}}},
+      {"ridges",
+       {{"aperture_beta_deg", p.ridges.aperture_beta_deg},
+        {"aperture_cutoff_px", p.ridges.aperture_cutoff_px},
+        {"max_shadow_length_px", p.ridges.max_shadow_length_px},
+        {"link_gap_px", p.ridges.link_gap_px},
+        {"smoothing_radius_px", p.ridges.smoothing_radius_px}}},
+      {"horizon",
+       {{"rule",
+         p.horizon.rule == HorizonParams::Rule::first_ridge ? "first_ridge" : "highest_ridge"},
+        {"combine_radius_px", p.horizon.combine_radius_px},
+        {"opposing_span", p.horizon.opposing_span},
+        {"agree_with_shadows", p.horizon.agree_with_shadows},
+        {"agreement_margin_deg", p.horizon.agreement_margin_deg}}},
   };
 }
 
@@ -132,6 +153,23 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
   clock.run("normals", 0.5, [&] {
     result.normals = estimate_normals(result.corrected, result.lamp_positions_mm,
                                       result.geometry.px_to_mm, params.normals);
+  });
+  clock.run("shadows", 0.6, [&] {
+    for (size_t k = 0; k < result.corrected.size(); ++k) {
+      result.shadows.push_back(detect_shadows(result.corrected[k], result.normals,
+                                              result.lamp_positions_mm[k], result.geometry.px_to_mm,
+                                              params.shadows));
+    }
+  });
+  clock.run("ridges", 0.7, [&] {
+    for (size_t k = 0; k < result.shadows.size(); ++k) {
+      result.ridges.push_back(find_ridges(result.shadows[k], result.lamp_positions_mm[k],
+                                          result.geometry.px_to_mm, params.ridges));
+    }
+  });
+  clock.run("horizon", 0.85, [&] {
+    result.horizons = horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
+                                   result.geometry.px_to_mm, params.horizon);
   });
   if (progress)
     progress("done", 1.0);

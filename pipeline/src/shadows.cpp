@@ -14,7 +14,8 @@ constexpr std::uint8_t kOn = 255;
 // Fills ratio, attached and the mask of pixels whose ratio is meaningful.
 void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
                          const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm,
-                         const ShadowParams& params, LampShadows& out, cv::Mat& has_ratio) {
+                         const ShadowParams& params, LampShadows& out, cv::Mat& has_ratio,
+                         cv::Mat& cosines) {
   const cv::Size size = image.value.size();
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
@@ -26,6 +27,7 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
       float* ratio = out.ratio.ptr<float>(row);
       std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
       std::uint8_t* known = has_ratio.ptr<std::uint8_t>(row);
+      float* cosine_out = cosines.ptr<float>(row);
       for (int col = 0; col < size.width; ++col) {
         if (!image_ok[col] || !normal_ok[col])
           continue;
@@ -36,6 +38,7 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
           attached[col] = kOn;
           continue;
         }
+        cosine_out[col] = cosine;
         const float predicted = albedo[col] * cosine;
         ratio[col] = std::min(value[col] / predicted, static_cast<float>(params.ratio_range));
         known[col] = kOn;
@@ -44,13 +47,18 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
   });
 }
 
-// Without a clear shadow mode, the decision boundary halfway between the lit
-// level (the median ratio, 1 when the normals fit) and this image's shadow
-// level (the median ratio of the pixels darker than half the lit level): a
-// pixel half covered by shadow sits there, and stray light and
-// interreflection, which raise the shadow level, move it up with them.
-double midpoint_threshold(const cv::Mat& ratio, const cv::Mat& has_ratio,
-                          const ShadowParams& params) {
+float median_of(std::vector<float>& v) {
+  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), middle, v.end());
+  return *middle;
+}
+
+// The lit level (the median ratio: 1 when the normals fit) and the light that
+// reaches shadows (stray light and interreflection, in units of the albedo:
+// the median of ratio x n.l over pixels clearly in shadow while facing the
+// lamp). Without enough such pixels the ambient is unknown (negative).
+void measure_levels(const cv::Mat& ratio, const cv::Mat& has_ratio, const cv::Mat& cosines,
+                    const ShadowParams& params, LampShadows& out) {
   std::vector<float> all;
   all.reserve(ratio.total());
   for (int row = 0; row < ratio.rows; ++row) {
@@ -61,35 +69,69 @@ double midpoint_threshold(const cv::Mat& ratio, const cv::Mat& has_ratio,
         all.push_back(r[col]);
     }
   }
-  if (all.empty())
-    return params.fallback_ratio;
-  auto median = [](std::vector<float>& v) {
-    const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), middle, v.end());
-    return static_cast<double>(*middle);
-  };
-  const double lit = median(all);
-  std::vector<float> dark;
-  for (const float r : all) {
-    if (r < 0.5 * lit)
-      dark.push_back(r);
+  out.lit_level = all.empty() ? 1.0 : median_of(all);
+  std::vector<float> ambient;
+  for (int row = 0; row < ratio.rows; ++row) {
+    const float* r = ratio.ptr<float>(row);
+    const float* c = cosines.ptr<float>(row);
+    const std::uint8_t* ok = has_ratio.ptr<std::uint8_t>(row);
+    for (int col = 0; col < ratio.cols; ++col) {
+      if (ok[col] && c[col] >= params.ambient_min_cosine && r[col] < 0.5 * out.lit_level)
+        ambient.push_back(r[col] * c[col]);
+    }
   }
-  if (static_cast<double>(dark.size()) <
-      params.min_shadow_fraction * static_cast<double>(all.size()))
-    return params.fallback_ratio * lit;
-  return 0.5 * (lit + median(dark));
+  const bool enough =
+      !all.empty() && static_cast<double>(ambient.size()) >=
+                          params.min_shadow_fraction * static_cast<double>(all.size());
+  out.ambient = enough ? median_of(ambient) : -1.0;
 }
 
-// The ratio threshold: the paper's histogram minimisation on the ratio, kept
-// only within the plausible bounds, else the fallback.
+// The paper's histogram minimisation on the ratio when it finds a clear,
+// plausible valley. Otherwise halfway between the lit level and the shadow
+// level of a pixel that sees the lamp at the bench's typical n . l of
+// cos 45 degrees, or `fallback_ratio` of the lit level when the ambient is
+// unknown.
 void choose_ratio_threshold(const cv::Mat& has_ratio, const ShadowParams& params,
                             LampShadows& out) {
   out.ratio_histogram = histogram_threshold(out.ratio, has_ratio, params.ratio_histogram);
   const ShadowThreshold& t = out.ratio_histogram;
   out.ratio_from_histogram =
       t.from_histogram && t.value >= params.min_ratio && t.value <= params.max_ratio;
-  out.ratio_threshold =
-      out.ratio_from_histogram ? t.value : midpoint_threshold(out.ratio, has_ratio, params);
+  if (out.ratio_from_histogram)
+    out.ratio_threshold = t.value;
+  else if (out.ambient >= 0.0)
+    out.ratio_threshold = 0.5 * (out.lit_level + out.ambient / std::sqrt(0.5));
+  else
+    out.ratio_threshold = params.fallback_ratio * out.lit_level;
+}
+
+// Per pixel, the shadow test: below the image's threshold or, where the lamp
+// grazes the surface, below halfway between the lit level and what the
+// ambient alone gives at that n . l. There the ambient is a large part of what
+// a lit pixel shows, so a single threshold on the ratio would miss the shadow.
+cv::Mat dark_by_ratio(const LampShadows& out, const cv::Mat& has_ratio, const cv::Mat& cosines,
+                      const ShadowParams& params) {
+  cv::Mat dark = cv::Mat::zeros(out.ratio.size(), CV_8UC1);
+  const double cap = params.max_grazing_threshold * out.lit_level;
+  cv::parallel_for_(cv::Range(0, dark.rows), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      const float* r = out.ratio.ptr<float>(row);
+      const float* c = cosines.ptr<float>(row);
+      const std::uint8_t* ok = has_ratio.ptr<std::uint8_t>(row);
+      std::uint8_t* d = dark.ptr<std::uint8_t>(row);
+      for (int col = 0; col < dark.cols; ++col) {
+        if (!ok[col])
+          continue;
+        double threshold = out.ratio_threshold;
+        if (out.ambient > 0.0) {
+          const double grazing = 0.5 * (out.lit_level + out.ambient / c[col]);
+          threshold = std::max(threshold, std::min(grazing, cap));
+        }
+        d[col] = r[col] < threshold ? kOn : 0;
+      }
+    }
+  });
+  return dark;
 }
 
 // Cast shadow without the connected regions smaller than `min_area`.
@@ -123,17 +165,18 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
   out.ratio = cv::Mat::zeros(size, CV_32FC1);
   out.attached = cv::Mat::zeros(size, CV_8UC1);
   cv::Mat has_ratio = cv::Mat::zeros(size, CV_8UC1);
-  predict_and_compare(image, maps, lamp_mm, px_to_mm, params, out, has_ratio);
+  cv::Mat cosines = cv::Mat::zeros(size, CV_32FC1);
+  predict_and_compare(image, maps, lamp_mm, px_to_mm, params, out, has_ratio, cosines);
+  measure_levels(out.ratio, has_ratio, cosines, params, out);
   choose_ratio_threshold(has_ratio, params, out);
 
   // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
   // anyway) the paper's grey-level threshold decides.
   const cv::Mat no_normal = image.valid & ~maps.valid;
   out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
-  const cv::Mat dark_by_ratio = has_ratio & (out.ratio < out.ratio_threshold);
   const cv::Mat dark_by_grey = no_normal & (image.value < out.grey.value);
   out.valid = has_ratio | out.attached | no_normal;
-  out.shadow = dark_by_ratio | dark_by_grey | out.attached;
+  out.shadow = dark_by_ratio(out, has_ratio, cosines, params) | dark_by_grey | out.attached;
   out.cast = drop_small_regions(out.shadow & ~out.attached, params.min_cast_area_px);
   out.shadow = out.cast | out.attached;
   return out;

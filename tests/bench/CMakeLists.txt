@@ -5,7 +5,7 @@ foreach(source ${HORIZON_BENCH_SOURCES})
   get_filename_component(bench_name ${source} NAME_WE)
   add_executable(${bench_name} ${source})
   target_link_libraries(${bench_name} PRIVATE horizon_pipeline horizon_test_support horizon_config
-                                              horizon_drivers
+                                              horizon_drivers horizon_tools
                                               benchmark::benchmark horizon_warnings)
   if(TARGET horizon_sim)
     target_link_libraries(${bench_name} PRIVATE horizon_sim)

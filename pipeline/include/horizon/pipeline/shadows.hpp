@@ -24,11 +24,17 @@ struct ShadowParams {
   ShadowThresholdParams ratio_histogram{256, 1.0, 2.0, 0.0005, 0.5, 0.5};
   double ratio_range = 2.0;
   // Without a clear shadow mode in the ratio histogram, the threshold lies
-  // halfway between the lit and the shadow level (docs/pipeline.md); with
-  // fewer shadow pixels than this fraction to measure the shadow level on,
-  // it is `fallback_ratio` times the lit level.
+  // halfway between the lit and the shadow level (docs/pipeline.md). The
+  // shadow level is measured on pixels clearly in shadow (below half the lit
+  // level) that face the lamp at n . l of at least `ambient_min_cosine`; with
+  // fewer of them than `min_shadow_fraction` of the pixels, the threshold is
+  // `fallback_ratio` times the lit level.
+  double ambient_min_cosine = 0.3;
   double min_shadow_fraction = 0.0005;
   double fallback_ratio = 0.5;
+  // Where the lamp grazes the surface the threshold rises with the ambient's
+  // share of a lit pixel, up to this fraction of the lit level.
+  double max_grazing_threshold = 0.9;
   // The histogram's threshold is only trusted inside these bounds.
   double min_ratio = 0.2;
   double max_ratio = 0.7;
@@ -44,6 +50,8 @@ struct LampShadows {
   double ratio_threshold = 0.0;  // the threshold chosen on the ratio
   bool ratio_from_histogram = false;
   ShadowThreshold ratio_histogram;  // the histogram it was chosen on, for debug output
+  double lit_level = 1.0;           // the median ratio
+  double ambient = -1.0;            // light in shadow, in units of the albedo; < 0 unknown
   ShadowThreshold grey;             // the paper's threshold, used where there is no normal
   cv::Mat ratio;                    // CV_32FC1 observed / predicted (0 where unknown)
   cv::Mat shadow;                   // CV_8UC1 255 = in shadow (attached or cast)

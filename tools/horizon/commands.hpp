@@ -27,4 +27,8 @@ void add_process_command(CLI::App& app, Action& run);
 // bench, with its ground truth in DIR/ground-truth/.
 void add_synth_command(CLI::App& app, Action& run);
 
+// `horizon eval --scene NAME --report OUT.json`: synth, process and compare in
+// memory; print the cast-shadow table and write the report.
+void add_eval_command(CLI::App& app, Action& run);
+
 }  // namespace horizon::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   Action run;
   // Subcommands register here.
   add_check_config_command(app, run);
+  add_eval_command(app, run);
   add_inspect_command(app, run);
   add_process_command(app, run);
   add_synth_command(app, run);

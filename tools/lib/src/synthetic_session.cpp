@@ -82,13 +82,14 @@ pipeline::SessionManifest synthetic_manifest(const drivers::SimRig& rig,
 
 SyntheticCapture synthesize(const drivers::SimRig& rig, const config::CameraConfig& camera,
                             const sim::SessionProgress& progress) {
-  SyntheticCapture capture{rig, {}, {}};
+  SyntheticCapture capture{rig, {}, {}, {}};
   sim::SimBench bench(rig.bench);
   const sim::SyntheticSession rendered =
       sim::render_session(bench, rig.exposure, rig.camera.sensor, rig.camera.seed, progress);
   capture.session.manifest = synthetic_manifest(rig, camera);
   capture.session.images = images_of(rendered);
-  capture.truth = sim::ground_truth(*bench.renderer(sim::Target::Scene));
+  capture.renderer = bench.renderer(sim::Target::Scene);
+  capture.truth = sim::ground_truth(*capture.renderer);
   return capture;
 }
 

@@ -5,6 +5,7 @@
 // the pipeline's quality tests and `horizon eval` use it in memory.
 
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "horizon/config/rig_config.hpp"
@@ -20,6 +21,9 @@ struct SyntheticCapture {
   drivers::SimRig rig;
   pipeline::Session session;  // manifest and images; folder empty until written
   sim::GroundTruth truth;
+  // The scene's renderer, kept for the truth at lights the session did not
+  // capture (Renderer::shade); its lamp shading is cached from the rendering.
+  std::shared_ptr<const sim::Renderer> renderer;
 };
 
 // Renders white references, checkerboard, targets and dark frame of the rig's

@@ -1,0 +1,84 @@
+// `horizon eval --scene NAME --report OUT.json`: synth -> process -> compare in
+// memory. Prints the cast-shadow table (docs/quality.md, "horizon eval") and
+// writes every figure to the report.
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "horizon/pipeline/io/atomic_file.hpp"
+#include "horizon/tools/evaluation.hpp"
+#include "progress.hpp"
+#include "sim_options.hpp"
+
+namespace horizon::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalOptions {
+  SimRigOptions rig;
+  fs::path report;
+  bool force = false;
+};
+
+int run_eval(EvalOptions options) {
+  if (fs::exists(options.report) && !options.force) {
+    std::cerr << "horizon eval: " << options.report.string()
+              << " already exists; choose another --report or pass --force to replace it\n";
+    return kExitFailure;
+  }
+  const fs::path folder = fs::absolute(options.report).parent_path();
+  if (!fs::is_directory(folder)) {
+    std::cerr << "horizon eval: no folder " << folder.string() << " for the report\n";
+    return kExitFailure;
+  }
+  if (options.rig.noise.empty()) {
+    options.rig.noise = "realistic";
+  }
+  const config::RigConfig config = sim_rig_config(options.rig);
+  const drivers::SimRig rig = sim_rig_of(config, options.rig);
+  warn_if_scene_too_large(rig, "eval");
+
+  const auto start = std::chrono::steady_clock::now();
+  ProgressBar synth_bar("eval: synth " + rig.bench.scene.name);
+  const tools::SyntheticCapture capture =
+      tools::synthesize(rig, config.camera, [&](const std::string& image, int index, int total) {
+        synth_bar.update(image, static_cast<double>(index) / total);
+      });
+  synth_bar.finish();
+  const double synth_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  tools::EvaluationOptions evaluation_options;
+  evaluation_options.noise = options.rig.noise;
+  ProgressBar bar("eval: " + rig.bench.scene.name);
+  tools::Evaluation evaluation = tools::evaluate(
+      capture, evaluation_options,
+      [&](std::string_view stage, double fraction) { bar.update(stage, fraction); });
+  bar.finish();
+  evaluation.evaluation_timings.insert(evaluation.evaluation_timings.begin(), {"synth", synth_s});
+
+  std::cout << tools::format_table(evaluation) << std::flush;
+  pipeline::write_file_atomically(options.report, tools::to_json(evaluation).dump(2) + "\n");
+  std::cout << "report written to " << options.report.string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app, Action& run) {
+  auto options = std::make_shared<EvalOptions>();
+  CLI::App* command = app.add_subcommand(
+      "eval",
+      "measure how well the captured horizon maps predict cast shadows on the simulated bench "
+      "(synth, process and compare in memory)");
+  add_sim_rig_options(*command, options->rig, "realistic");
+  command->add_option("--report", options->report, "JSON report to write (must not exist)")
+      ->required();
+  command->add_flag("--force", options->force, "replace --report if it exists");
+  command->callback([&run, options] { run = [options] { return run_eval(*options); }; });
+}
+
+}  // namespace horizon::cli

@@ -1,0 +1,216 @@
+// `horizon eval`'s measurement: the pipeline on a synthetic capture, four sets
+// of maps relit at 40 lights, each cast-shadow mask scored against the truth.
+
+#include "horizon/tools/evaluation.hpp"
+
+#include <chrono>
+#include <utility>
+
+#include "horizon/pipeline/integrate.hpp"
+#include "horizon/pipeline/io/directions.hpp"
+#include "horizon/pipeline/io/sha256.hpp"
+
+namespace horizon::tools {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+const char* rule_name(pipeline::HorizonParams::Rule rule) {
+  return rule == pipeline::HorizonParams::Rule::first_ridge ? "first" : "highest";
+}
+
+pipeline::HorizonParams::Rule other_rule(pipeline::HorizonParams::Rule rule) {
+  using Rule = pipeline::HorizonParams::Rule;
+  return rule == Rule::first_ridge ? Rule::highest_ridge : Rule::first_ridge;
+}
+
+bool has_all_directions(const pipeline::Maps& maps) {
+  return maps.directions.size() == pipeline::kStandardDirections.size();
+}
+
+struct MapSet {
+  MapSetInfo info;
+  pipeline::Maps maps;
+};
+
+// The same normals and albedo with other horizon maps.
+pipeline::Maps with_directions(const pipeline::Maps& maps,
+                               std::vector<pipeline::HorizonMap> directions) {
+  pipeline::Maps copy = maps;
+  copy.directions = std::move(directions);
+  return copy;
+}
+
+std::vector<pipeline::HorizonMap> baseline_directions(const pipeline::PipelineResult& result) {
+  const cv::Matx33d& px_to_mm = result.geometry.px_to_mm;
+  const cv::Mat height =
+      pipeline::integrate_normals(result.normals.normals, result.normals.valid, px_to_mm);
+  const std::array<cv::Mat, 8> horizons = pipeline::horizons_from_heights(height, px_to_mm);
+  std::vector<pipeline::HorizonMap> directions;
+  for (std::size_t k = 0; k < horizons.size(); ++k) {
+    const pipeline::StandardDirection& direction = pipeline::kStandardDirections[k];
+    directions.push_back({direction.name, direction.azimuth_deg, horizons[k], {}, {}});
+  }
+  return directions;
+}
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(std::vector<pipeline::StageTiming>& timings) : timings_(timings) {}
+  template <typename Work>
+  auto time(const char* stage, Work&& work) {
+    const Clock::time_point start = Clock::now();
+    auto value = work();
+    timings_.push_back({stage, seconds_since(start)});
+    return value;
+  }
+
+ private:
+  std::vector<pipeline::StageTiming>& timings_;
+};
+
+std::vector<MapSet> map_sets(const SyntheticCapture& capture,
+                             const pipeline::PipelineResult& result,
+                             const EvaluationOptions& options, Stopwatch& watch) {
+  const pipeline::Session& session = capture.session;
+  const std::string sha =
+      pipeline::sha256_hex(pipeline::session_manifest_to_json(session.manifest).dump(2));
+  const pipeline::Maps captured = pipeline::to_maps(result, session, options.params, sha);
+  const pipeline::HorizonParams::Rule rule = options.params.horizon.rule;
+  std::vector<MapSet> sets;
+  sets.push_back({{"captured", "captured",
+                   std::string("the pipeline's horizon maps (") + rule_name(rule) + " ridge rule)",
+                   has_all_directions(captured)},
+                  captured});
+
+  pipeline::HorizonParams other = options.params.horizon;
+  other.rule = other_rule(rule);
+  const bool stages_ran = result.shadows.size() == pipeline::kStandardDirections.size() &&
+                          result.ridges.size() == result.shadows.size();
+  std::vector<pipeline::HorizonMap> other_maps;
+  if (stages_ran) {
+    other_maps = watch.time(other.rule == pipeline::HorizonParams::Rule::highest_ridge
+                                ? "horizon (highest ridge)"
+                                : "horizon (first ridge)",
+                            [&] {
+                              return pipeline::horizon_maps(result.shadows, result.ridges,
+                                                            result.geometry.px_to_mm, other);
+                            });
+  }
+  pipeline::Maps other_set = with_directions(captured, std::move(other_maps));
+  const bool other_ok = has_all_directions(other_set);
+  sets.push_back({{std::string("captured-") + rule_name(other.rule), rule_name(other.rule),
+                   std::string("the pipeline's shadows and ridges, horizon maps by the ") +
+                       rule_name(other.rule) + " ridge rule",
+                   other_ok},
+                  std::move(other_set)});
+
+  pipeline::Maps baseline = with_directions(
+      captured,
+      watch.time("baseline (integrate + horizons)", [&] { return baseline_directions(result); }));
+  sets.push_back({{"baseline", "baseline",
+                   "exact horizons of the height field integrated from the estimated normals",
+                   has_all_directions(baseline)},
+                  std::move(baseline)});
+
+  pipeline::Maps truth = truth_maps(capture.truth, session.manifest.id, sha);
+  const bool truth_ok = has_all_directions(truth);
+  sets.push_back({{"truth", "truth",
+                   "the ground-truth horizon maps and normals: the ceiling of 8-direction "
+                   "interpolation",
+                   truth_ok},
+                  std::move(truth)});
+  return sets;
+}
+
+// Pixels that count at a light: an estimated normal, and not in true attached shadow.
+cv::Mat compared_pixels(const cv::Mat& valid, const cv::Mat& true_attached) {
+  cv::Mat mask;
+  cv::bitwise_and(valid, true_attached == 0, mask);
+  return mask;
+}
+
+struct LightClock {
+  double truth_s = 0.0;
+  double relight_s = 0.0;
+};
+
+LightResult score_light(const SyntheticCapture& capture, const EvaluationLight& light,
+                        const std::vector<MapSet>& sets, const cv::Mat& valid, LightClock& clock) {
+  Clock::time_point start = Clock::now();
+  const TrueShadow truth = true_shadow(capture, light);
+  clock.truth_s += seconds_since(start);
+  start = Clock::now();
+  const cv::Mat mask = compared_pixels(valid, truth.attached);
+  LightResult result;
+  result.light = light;
+  result.compared_px = cv::countNonZero(mask);
+  cv::Mat true_cast;
+  cv::bitwise_and(truth.cast, mask, true_cast);
+  result.true_cast_px = cv::countNonZero(true_cast);
+  for (const MapSet& set : sets) {
+    if (!set.info.available) {
+      result.scores.emplace_back(std::nullopt);
+      continue;
+    }
+    const pipeline::RelitImage relit = pipeline::relight(set.maps, light.light);
+    result.scores.emplace_back(shadow_scores(relit.cast_shadow, truth.cast, mask));
+  }
+  clock.relight_s += seconds_since(start);
+  return result;
+}
+
+}  // namespace
+
+Evaluation evaluate(const SyntheticCapture& capture, const EvaluationOptions& options,
+                    const pipeline::ProgressCallback& progress) {
+  const auto report = [&](std::string_view stage, double fraction) {
+    if (progress)
+      progress(stage, fraction);
+  };
+  Evaluation evaluation;
+  evaluation.scene = capture.rig.bench.scene.name;
+  evaluation.noise = options.noise;
+  evaluation.seed = capture.rig.camera.seed;
+  evaluation.size = cv::Size(capture.truth.width, capture.truth.height);
+  evaluation.pipeline_version = std::string(pipeline::pipeline_version());
+  evaluation.pipeline_parameters = pipeline::to_json(options.params);
+
+  // The pipeline takes about a third of the whole job at the rig's size.
+  const pipeline::PipelineResult result = pipeline::run_pipeline(
+      capture.session, options.params, [&](std::string_view stage, double fraction) {
+        report(stage == "done" ? "pipeline done" : stage, 0.35 * fraction);
+      });
+  evaluation.pipeline_timings = result.timings;
+
+  report("baseline and other maps", 0.35);
+  Stopwatch watch(evaluation.evaluation_timings);
+  const std::vector<MapSet> sets = map_sets(capture, result, options, watch);
+  for (const MapSet& set : sets) {
+    evaluation.map_sets.push_back(set.info);
+  }
+  evaluation.normals = watch.time("normal errors", [&] {
+    return normal_errors(result.normals, capture.truth, lit_by_at_least(capture.truth, 3));
+  });
+
+  std::vector<EvaluationLight> lights = captured_lights(capture.truth);
+  for (EvaluationLight& light : novel_lights()) {
+    lights.push_back(std::move(light));
+  }
+  LightClock clock;
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    report("lights: " + lights[i].group, 0.4 + 0.6 * static_cast<double>(i) / lights.size());
+    evaluation.lights.push_back(score_light(capture, lights[i], sets, result.normals.valid, clock));
+  }
+  evaluation.evaluation_timings.push_back({"true shadows (novel lights)", clock.truth_s});
+  evaluation.evaluation_timings.push_back({"relight and score", clock.relight_s});
+  evaluation.groups = group_means(evaluation.lights, sets.size());
+  report("done", 1.0);
+  return evaluation;
+}
+
+}  // namespace horizon::tools

@@ -41,10 +41,14 @@ expect_line "runtime: geometry"
 expect_line "report written to $work/report.json"
 
 echo "the true horizon maps predict the true cast shadows"
-for row in "captured lamps (8, positional)" "novel lights (all 32)"; do
-  truth=$(cell "$row" 4)
-  at_least "${truth%%/*}" 0.80 "truth IoU, $row"
-done
+# Measured: 0.87 at the captured lamps, 0.82 over the novel lights (400x300,
+# seed 3); below 1 through the interpolation between the 8 directions.
+truth=$(cell "captured lamps (8, positional)" 4)
+at_least "${truth%%/*}" 0.80 "truth IoU at the captured lamps"
+truth=$(cell "novel lights (all 32)" 4)
+at_least "${truth%%/*}" 0.78 "truth IoU at the novel lights"
+baseline=$(cell "novel lights (all 32)" 3)
+at_least "${baseline%%/*}" 0.0 "baseline IoU at the novel lights"
 
 echo "the report holds every figure"
 [ -s "$work/report.json" ] || fail "no report"

@@ -91,6 +91,11 @@ TEST(Evaluate, TrueHorizonMapsPredictTheTrueShadows) {
   EXPECT_GE(iou("novel-60"), 0.70);
   EXPECT_GE(iou("novel-45-between"), 0.50);
   EXPECT_LE(group(evaluation, "novel").means[truth]->false_shadow, 0.01);
+  // Integrating the normals smooths the objects' edges away: it cannot beat the ceiling.
+  const std::optional<ShadowScores>& baseline =
+      group(evaluation, "novel").means[set_index(evaluation, "baseline")];
+  ASSERT_TRUE(baseline);
+  EXPECT_LT(baseline->iou, iou("novel"));
 }
 
 }  // namespace

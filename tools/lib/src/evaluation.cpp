@@ -93,13 +93,13 @@ std::vector<MapSet> map_sets(const SyntheticCapture& capture,
                           result.ridges.size() == result.shadows.size();
   std::vector<pipeline::HorizonMap> other_maps;
   if (stages_ran) {
-    other_maps = watch.time(other.rule == pipeline::HorizonParams::Rule::highest_ridge
-                                ? "horizon (highest ridge)"
-                                : "horizon (first ridge)",
-                            [&] {
-                              return pipeline::horizon_maps(result.shadows, result.ridges,
-                                                            result.geometry.px_to_mm, other);
-                            });
+    other_maps = watch.time(
+        other.rule == pipeline::HorizonParams::Rule::highest_ridge ? "horizon (highest ridge)"
+                                                                   : "horizon (first ridge)",
+        [&] {
+          return pipeline::horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
+                                        result.geometry.px_to_mm, other);
+        });
   }
   pipeline::Maps other_set = with_directions(captured, std::move(other_maps));
   const bool other_ok = has_all_directions(other_set);

@@ -47,6 +47,11 @@ truth=$(cell "captured lamps (8, positional)" 4)
 at_least "${truth%%/*}" 0.80 "truth IoU at the captured lamps"
 truth=$(cell "novel lights (all 32)" 4)
 at_least "${truth%%/*}" 0.78 "truth IoU at the novel lights"
+# The pipeline's maps under both ridge rules (measured 0.79 at the captured lamps).
+for column in 1 2; do
+  captured=$(cell "captured lamps (8, positional)" $column)
+  at_least "${captured%%/*}" 0.6 "captured IoU (column $column) at the captured lamps"
+done
 baseline=$(cell "novel lights (all 32)" 3)
 at_least "${baseline%%/*}" 0.0 "baseline IoU at the novel lights"
 

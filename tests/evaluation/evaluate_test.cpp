@@ -52,8 +52,9 @@ TEST(Evaluate, ScoresEveryLightForEveryMapSet) {
   ASSERT_EQ(evaluation.map_sets.size(), 4U);
   EXPECT_EQ(evaluation.map_sets[0].id, "captured");
   EXPECT_EQ(evaluation.map_sets[1].id, "captured-highest");
-  EXPECT_TRUE(evaluation.map_sets[set_index(evaluation, "baseline")].available);
-  EXPECT_TRUE(evaluation.map_sets[set_index(evaluation, "truth")].available);
+  for (const MapSetInfo& set : evaluation.map_sets) {
+    EXPECT_TRUE(set.available) << set.id;
+  }
   ASSERT_EQ(evaluation.lights.size(), 40U);
   for (const LightResult& light : evaluation.lights) {
     ASSERT_EQ(light.scores.size(), 4U);

@@ -13,9 +13,10 @@ namespace {
 
 constexpr int kDirections = 8;
 constexpr double kDegrees = 180.0 / CV_PI;
-// Horizons below a quarter of a degree are not kept (tan 0.25 degrees): no
-// bench lamp or useful relighting light is that low.
-constexpr float kLowestTangent = 0.0043633F;
+// Horizons below one degree are not kept (tan 1 degree): no bench lamp or
+// useful relighting light is that low, and forgetting the ridges that far
+// behind keeps the sweep's work to the pixels near them.
+constexpr float kLowestTangent = 0.0174551F;
 
 int wrap(int k) {
   return ((k % kDirections) + kDirections) % kDirections;
@@ -137,6 +138,7 @@ class LineState {
     ridges_.push_back(ridge);
   }
   void stop() { ridges_.clear(); }
+  bool empty() const { return ridges_.empty(); }
 
   // `toward` is the world direction of the walk; a ridge point behind the
   // pixel (the grown ridge pixels on the lamp's side) does not shadow it.
@@ -211,7 +213,8 @@ cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
         } else if (e.opposing.at<std::uint8_t>(row, col)) {
           state.stop();
         }
-        out.at<float>(row, col) = state.elevation_deg(pixel_to_world(px_to_mm, col, row), world);
+        if (!state.empty())
+          out.at<float>(row, col) = state.elevation_deg(pixel_to_world(px_to_mm, col, row), world);
       }
     }
   });
@@ -284,14 +287,17 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
   if (shadows.size() != kDirections || ridges.size() != kDirections ||
       lamps_mm.size() != kDirections)
     throw std::invalid_argument("horizon maps need the shadows and ridges of all eight lamps");
-  std::vector<HorizonMap> maps;
-  for (int k = 0; k < kDirections; ++k) {
-    const StandardDirection& direction = kStandardDirections[static_cast<size_t>(k)];
-    const Events events = direction_events(k, shadows, ridges, params);
-    maps.push_back({direction.name, direction.azimuth_deg,
-                    sweep(events, px_to_mm, direction.azimuth_deg, params.rule), "",
-                    nlohmann::json::object()});
-  }
+  std::vector<HorizonMap> maps(kDirections);
+  // One direction per worker: each direction's events are built serially.
+  cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const StandardDirection& direction = kStandardDirections[static_cast<size_t>(k)];
+      const Events events = direction_events(k, shadows, ridges, params);
+      maps[static_cast<size_t>(k)] = {direction.name, direction.azimuth_deg,
+                                      sweep(events, px_to_mm, direction.azimuth_deg, params.rule),
+                                      "", nlohmann::json::object()};
+    }
+  });
   if (params.agree_with_shadows)
     agree_with_shadows(maps, shadows, lamps_mm, px_to_mm, params.agreement_margin_deg);
   return maps;

@@ -31,20 +31,22 @@ class StateMap {
       }
     }
     state_.create(labels.size(), CV_8UC1);
-    for (int row = 0; row < labels.rows; ++row) {
-      const int* label = labels.ptr<int>(row);
-      const std::uint8_t* valid = shadows.valid.ptr<std::uint8_t>(row);
-      const std::uint8_t* shadow = shadows.shadow.ptr<std::uint8_t>(row);
-      auto* out = state_.ptr<std::uint8_t>(row);
-      for (int col = 0; col < labels.cols; ++col) {
-        State s = State::unknown;
-        if (shadow[col])
-          s = casts[static_cast<size_t>(label[col])] ? State::shadow : State::lit;
-        else if (valid[col])
-          s = State::lit;
-        out[col] = static_cast<std::uint8_t>(s);
+    cv::parallel_for_(cv::Range(0, labels.rows), [&](const cv::Range& rows) {
+      for (int row = rows.start; row < rows.end; ++row) {
+        const int* label = labels.ptr<int>(row);
+        const std::uint8_t* valid = shadows.valid.ptr<std::uint8_t>(row);
+        const std::uint8_t* shadow = shadows.shadow.ptr<std::uint8_t>(row);
+        auto* out = state_.ptr<std::uint8_t>(row);
+        for (int col = 0; col < labels.cols; ++col) {
+          State s = State::unknown;
+          if (shadow[col])
+            s = casts[static_cast<size_t>(label[col])] ? State::shadow : State::lit;
+          else if (valid[col])
+            s = State::lit;
+          out[col] = static_cast<std::uint8_t>(s);
+        }
       }
-    }
+    });
   }
 
   State at(double col, double row) const {
@@ -148,43 +150,42 @@ Candidate test_pixel(const StateMap& map, const cv::Matx33d& px_to_mm, const cv:
 void link_gaps(const cv::Mat& boundary, LampRidges& out, int gap) {
   const cv::Mat ridge = out.ridge.clone();
   std::vector<cv::Point> near;
-  for (int row = 0; row < ridge.rows; ++row) {
-    for (int col = 0; col < ridge.cols; ++col) {
-      if (!boundary.at<std::uint8_t>(row, col) || ridge.at<std::uint8_t>(row, col))
-        continue;
-      near.clear();
-      for (int dr = -gap; dr <= gap; ++dr) {
-        for (int dc = -gap; dc <= gap; ++dc) {
-          const int r = row + dr, c = col + dc;
-          if (r >= 0 && c >= 0 && r < ridge.rows && c < ridge.cols && ridge.at<std::uint8_t>(r, c))
-            near.emplace_back(dc, dr);
-        }
+  std::vector<cv::Point> rejected;
+  cv::findNonZero(boundary & ~ridge, rejected);
+  for (const cv::Point& here : rejected) {
+    const int row = here.y, col = here.x;
+    near.clear();
+    for (int dr = -gap; dr <= gap; ++dr) {
+      for (int dc = -gap; dc <= gap; ++dc) {
+        const int r = row + dr, c = col + dc;
+        if (r >= 0 && c >= 0 && r < ridge.rows && c < ridge.cols && ridge.at<std::uint8_t>(r, c))
+          near.emplace_back(dc, dr);
       }
-      int best_i = -1, best_j = -1;
-      double best = 0.0;
-      for (size_t i = 0; i < near.size(); ++i) {
-        for (size_t j = i + 1; j < near.size(); ++j) {
-          if (near[i].dot(near[j]) >= 0)
-            continue;  // not on opposite sides
-          const double spread = cv::norm(near[i]) + cv::norm(near[j]);
-          if (best_i < 0 || spread < best) {
-            best = spread;
-            best_i = static_cast<int>(i);
-            best_j = static_cast<int>(j);
-          }
-        }
-      }
-      if (best_i < 0)
-        continue;
-      const cv::Point a = cv::Point(col, row) + near[static_cast<size_t>(best_i)];
-      const cv::Point b = cv::Point(col, row) + near[static_cast<size_t>(best_j)];
-      out.height_mm.at<float>(row, col) =
-          0.5F * (out.height_mm.at<float>(a) + out.height_mm.at<float>(b));
-      out.point_mm.at<cv::Vec2f>(row, col) =
-          0.5F * (out.point_mm.at<cv::Vec2f>(a) + out.point_mm.at<cv::Vec2f>(b));
-      out.ridge.at<std::uint8_t>(row, col) = kOn;
-      ++out.accepted;
     }
+    int best_i = -1, best_j = -1;
+    double best = 0.0;
+    for (size_t i = 0; i < near.size(); ++i) {
+      for (size_t j = i + 1; j < near.size(); ++j) {
+        if (near[i].dot(near[j]) >= 0)
+          continue;  // not on opposite sides
+        const double spread = cv::norm(near[i]) + cv::norm(near[j]);
+        if (best_i < 0 || spread < best) {
+          best = spread;
+          best_i = static_cast<int>(i);
+          best_j = static_cast<int>(j);
+        }
+      }
+    }
+    if (best_i < 0)
+      continue;
+    const cv::Point a = cv::Point(col, row) + near[static_cast<size_t>(best_i)];
+    const cv::Point b = cv::Point(col, row) + near[static_cast<size_t>(best_j)];
+    out.height_mm.at<float>(row, col) =
+        0.5F * (out.height_mm.at<float>(a) + out.height_mm.at<float>(b));
+    out.point_mm.at<cv::Vec2f>(row, col) =
+        0.5F * (out.point_mm.at<cv::Vec2f>(a) + out.point_mm.at<cv::Vec2f>(b));
+    out.ridge.at<std::uint8_t>(row, col) = kOn;
+    ++out.accepted;
   }
 }
 
@@ -195,25 +196,24 @@ void smooth_heights(LampRidges& out, double radius) {
   cv::connectedComponents(out.ridge, labels, 8, CV_32S);
   const cv::Mat heights = out.height_mm.clone();
   const int reach = static_cast<int>(std::floor(radius));
-  for (int row = 0; row < labels.rows; ++row) {
-    for (int col = 0; col < labels.cols; ++col) {
-      const int label = labels.at<int>(row, col);
-      if (label == 0)
-        continue;
-      double sum = 0.0;
-      int n = 0;
-      for (int dr = -reach; dr <= reach; ++dr) {
-        for (int dc = -reach; dc <= reach; ++dc) {
-          const int r = row + dr, c = col + dc;
-          if (dr * dr + dc * dc > radius * radius || r < 0 || c < 0 || r >= labels.rows ||
-              c >= labels.cols || labels.at<int>(r, c) != label)
-            continue;
-          sum += heights.at<float>(r, c);
-          ++n;
-        }
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(out.ridge, pixels);
+  for (const cv::Point& here : pixels) {
+    const int row = here.y, col = here.x;
+    const int label = labels.at<int>(row, col);
+    double sum = 0.0;
+    int n = 0;
+    for (int dr = -reach; dr <= reach; ++dr) {
+      for (int dc = -reach; dc <= reach; ++dc) {
+        const int r = row + dr, c = col + dc;
+        if (dr * dr + dc * dc > radius * radius || r < 0 || c < 0 || r >= labels.rows ||
+            c >= labels.cols || labels.at<int>(r, c) != label)
+          continue;
+        sum += heights.at<float>(r, c);
+        ++n;
       }
-      out.height_mm.at<float>(row, col) = static_cast<float>(sum / n);
     }
+    out.height_mm.at<float>(row, col) = static_cast<float>(sum / n);
   }
 }
 

@@ -95,6 +95,16 @@ CorrectedImage correct_lamp(const Session& session, size_t k, const cv::Mat& dar
   }
 }
 
+// Runs work(k) for every lamp on OpenCV's workers (parallel loops nested
+// inside run serially there).
+template <typename Work>
+void for_each_lamp(size_t lamps, Work&& work) {
+  cv::parallel_for_(cv::Range(0, static_cast<int>(lamps)), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k)
+      work(static_cast<size_t>(k));
+  });
+}
+
 }  // namespace
 
 std::string_view pipeline_version() {
@@ -154,18 +164,23 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     result.normals = estimate_normals(result.corrected, result.lamp_positions_mm,
                                       result.geometry.px_to_mm, params.normals);
   });
+  // The lamps' shadows and ridges are independent of each other: one lamp per
+  // worker keeps both cores busy through the parts of each that are serial
+  // (connected components, histograms).
   clock.run("shadows", 0.6, [&] {
-    for (size_t k = 0; k < result.corrected.size(); ++k) {
-      result.shadows.push_back(detect_shadows(result.corrected[k], result.normals,
-                                              result.lamp_positions_mm[k], result.geometry.px_to_mm,
-                                              params.shadows));
-    }
+    result.shadows.resize(result.corrected.size());
+    for_each_lamp(result.corrected.size(), [&](size_t k) {
+      result.shadows[k] =
+          detect_shadows(result.corrected[k], result.normals, result.lamp_positions_mm[k],
+                         result.geometry.px_to_mm, params.shadows);
+    });
   });
   clock.run("ridges", 0.7, [&] {
-    for (size_t k = 0; k < result.shadows.size(); ++k) {
-      result.ridges.push_back(find_ridges(result.shadows[k], result.lamp_positions_mm[k],
-                                          result.geometry.px_to_mm, params.ridges));
-    }
+    result.ridges.resize(result.shadows.size());
+    for_each_lamp(result.shadows.size(), [&](size_t k) {
+      result.ridges[k] = find_ridges(result.shadows[k], result.lamp_positions_mm[k],
+                                     result.geometry.px_to_mm, params.ridges);
+    });
   });
   clock.run("horizon", 0.85, [&] {
     result.horizons = horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,

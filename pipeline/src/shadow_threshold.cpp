@@ -2,38 +2,58 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace horizon::pipeline {
 namespace {
 
-std::vector<float> valid_values(const cv::Mat& corrected, const cv::Mat& valid) {
-  std::vector<float> values;
-  values.reserve(corrected.total());
-  for (int row = 0; row < corrected.rows; ++row) {
-    const float* value = corrected.ptr<float>(row);
-    const uchar* ok = valid.ptr<uchar>(row);
-    for (int col = 0; col < corrected.cols; ++col) {
-      if (ok[col])
-        values.push_back(value[col]);
-    }
+// Counts of the masked values in `bins` equal bins over [0, top); values below
+// 0 count in the first bin and values at or above `top` in the last, as
+// cv::calcHist (which is fast on large images) leaves them out.
+std::vector<double> histogram(const cv::Mat& values, const cv::Mat& mask, int bins, double top,
+                              double total, double below) {
+  cv::Mat hist;
+  const int channels[] = {0};
+  const int sizes[] = {bins};
+  const float range[] = {0.0F, static_cast<float>(top)};
+  const float* ranges[] = {range};
+  cv::calcHist(&values, 1, channels, mask, hist, 1, sizes, ranges);
+  std::vector<double> counts(static_cast<size_t>(bins));
+  double inside = 0.0;
+  for (int i = 0; i < bins; ++i) {
+    counts[static_cast<size_t>(i)] = hist.at<float>(i);
+    inside += hist.at<float>(i);
   }
-  return values;
-}
-
-double value_at_percentile(std::vector<float> values, double fraction) {
-  const auto index = static_cast<std::ptrdiff_t>(fraction * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + index, values.end());
-  return values[static_cast<size_t>(index)];
-}
-
-std::vector<double> histogram(const std::vector<float>& values, int bins, double top) {
-  std::vector<double> counts(static_cast<size_t>(bins), 0.0);
-  for (const float v : values) {
-    const int bin = std::clamp(static_cast<int>(v / top * bins), 0, bins - 1);
-    counts[static_cast<size_t>(bin)] += 1.0;
-  }
+  counts.front() += below;
+  counts.back() += std::max(0.0, total - inside - below);
   return counts;
+}
+
+double count_below_zero(const cv::Mat& values, const cv::Mat& mask) {
+  return static_cast<double>(cv::countNonZero((values < 0.0F) & mask));
+}
+
+// The value below which `fraction` of the masked values lie, to 1/8192 of the
+// largest value.
+double value_at_percentile(const cv::Mat& values, const cv::Mat& mask, double total, double below,
+                           double fraction) {
+  double largest = 0.0;
+  cv::minMaxLoc(values, nullptr, &largest, nullptr, nullptr, mask);
+  if (largest <= 0.0)
+    return 0.0;
+  constexpr int kFine = 8192;
+  const double top = std::nextafter(largest, std::numeric_limits<double>::infinity());
+  const std::vector<double> fine = histogram(values, mask, kFine, top, total, below);
+  const double wanted = fraction * total;
+  double seen = 0.0;
+  for (int i = 0; i < kFine; ++i) {
+    seen += fine[static_cast<size_t>(i)];
+    if (seen >= wanted)
+      return (i + 1) * top / kFine;
+  }
+  return top;
 }
 
 std::vector<double> smooth(const std::vector<double>& counts, double sigma) {
@@ -89,17 +109,18 @@ ShadowThreshold histogram_threshold(const cv::Mat& corrected, const cv::Mat& val
     throw std::invalid_argument("shadow threshold needs a CV_32FC1 image and a CV_8UC1 mask");
   }
   ShadowThreshold result;
-  const std::vector<float> values = valid_values(corrected, valid);
-  if (values.empty())
+  const double total = cv::countNonZero(valid);
+  if (total == 0)
     return result;
-  const double top = value_at_percentile(values, params.range_percentile);
+  const double below = count_below_zero(corrected, valid);
+  const double top = value_at_percentile(corrected, valid, total, below, params.range_percentile);
   if (top <= 0.0)
     return result;
   result.bin_width = top / params.bins;
-  result.smoothed = smooth(histogram(values, params.bins, top), params.smoothing_sigma_bins);
+  result.smoothed = smooth(histogram(corrected, valid, params.bins, top, total, below),
+                           params.smoothing_sigma_bins);
   const int mode = brightest_mode(result.smoothed);
-  const int peak = first_peak(result.smoothed,
-                              params.min_peak_bin_fraction * static_cast<double>(values.size()));
+  const int peak = first_peak(result.smoothed, params.min_peak_bin_fraction * total);
   const int valley = peak >= 0 && peak < mode ? first_valley(result.smoothed, peak) : -1;
   const bool clear = valley > peak && valley < mode &&
                      result.smoothed[static_cast<size_t>(valley)] <=

@@ -47,10 +47,27 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
   });
 }
 
-float median_of(std::vector<float>& v) {
-  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), middle, v.end());
-  return *middle;
+// The median of the masked values within [0, top), to 1/4096 of `top`
+// (cv::calcHist is fast on large images; sorting them is not); -1 when fewer
+// than `at_least` values are masked.
+double masked_median(const cv::Mat& values, const cv::Mat& mask, double top, double at_least) {
+  cv::Mat hist;
+  const int channels[] = {0};
+  constexpr int kBins = 4096;
+  const int sizes[] = {kBins};
+  const float range[] = {0.0F, static_cast<float>(top)};
+  const float* ranges[] = {range};
+  cv::calcHist(&values, 1, channels, mask, hist, 1, sizes, ranges);
+  const double total = cv::sum(hist)[0];
+  if (total <= 0.0 || total < at_least)
+    return -1.0;
+  double seen = 0.0;
+  for (int i = 0; i < kBins; ++i) {
+    seen += hist.at<float>(i);
+    if (seen >= 0.5 * total)
+      return (i + 0.5) * top / kBins;
+  }
+  return top;
 }
 
 // The lit level (the median ratio: 1 when the normals fit) and the light that
@@ -59,31 +76,13 @@ float median_of(std::vector<float>& v) {
 // lamp). Without enough such pixels the ambient is unknown (negative).
 void measure_levels(const cv::Mat& ratio, const cv::Mat& has_ratio, const cv::Mat& cosines,
                     const ShadowParams& params, LampShadows& out) {
-  std::vector<float> all;
-  all.reserve(ratio.total());
-  for (int row = 0; row < ratio.rows; ++row) {
-    const float* r = ratio.ptr<float>(row);
-    const std::uint8_t* ok = has_ratio.ptr<std::uint8_t>(row);
-    for (int col = 0; col < ratio.cols; ++col) {
-      if (ok[col])
-        all.push_back(r[col]);
-    }
-  }
-  out.lit_level = all.empty() ? 1.0 : median_of(all);
-  std::vector<float> ambient;
-  for (int row = 0; row < ratio.rows; ++row) {
-    const float* r = ratio.ptr<float>(row);
-    const float* c = cosines.ptr<float>(row);
-    const std::uint8_t* ok = has_ratio.ptr<std::uint8_t>(row);
-    for (int col = 0; col < ratio.cols; ++col) {
-      if (ok[col] && c[col] >= params.ambient_min_cosine && r[col] < 0.5 * out.lit_level)
-        ambient.push_back(r[col] * c[col]);
-    }
-  }
-  const bool enough =
-      !all.empty() && static_cast<double>(ambient.size()) >=
-                          params.min_shadow_fraction * static_cast<double>(all.size());
-  out.ambient = enough ? median_of(ambient) : -1.0;
+  const double known = cv::countNonZero(has_ratio);
+  const double lit = masked_median(ratio, has_ratio, params.ratio_range, 1.0);
+  out.lit_level = lit > 0.0 ? lit : 1.0;
+  const cv::Mat in_shadow =
+      has_ratio & (cosines >= params.ambient_min_cosine) & (ratio < 0.5 * out.lit_level);
+  out.ambient = masked_median(ratio.mul(cosines), in_shadow, out.lit_level,
+                              std::max(1.0, params.min_shadow_fraction * known));
 }
 
 // The paper's histogram minimisation on the ratio when it finds a clear,
@@ -173,7 +172,8 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
   // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
   // anyway) the paper's grey-level threshold decides.
   const cv::Mat no_normal = image.valid & ~maps.valid;
-  out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
+  if (cv::countNonZero(no_normal) > 0)
+    out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
   const cv::Mat dark_by_grey = no_normal & (image.value < out.grey.value);
   out.valid = has_ratio | out.attached | no_normal;
   out.shadow = dark_by_ratio(out, has_ratio, cosines, params) | dark_by_grey | out.attached;

@@ -1,5 +1,6 @@
 #include "horizon/pipeline/horizon.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -261,16 +262,17 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
           float& ha = h[static_cast<size_t>(a)][col];
           float& hb = h[static_cast<size_t>(b)][col];
           const double seen = wa * ha + wb * hb;
-          if (cast && seen < elevation + margin_deg) {
-            // Raise the nearer direction's map, which the lamp observes most directly.
-            float& near = wa >= wb ? ha : hb;
-            const double w_near = std::max(wa, wb);
-            const double rest = seen - w_near * near;
-            near = static_cast<float>(std::min(90.0, (elevation + margin_deg - rest) / w_near));
-          } else if (lit && seen > elevation - margin_deg && seen > 0.0) {
-            const double scale = std::max(0.0, elevation - margin_deg) / seen;
-            ha = static_cast<float>(ha * scale);
-            hb = static_cast<float>(hb * scale);
+          // The smallest change of the two maps (least squares) that makes
+          // their interpolation agree with the lamp's observation.
+          double change = 0.0;
+          if (cast && seen < elevation + margin_deg)
+            change = elevation + margin_deg - seen;
+          else if (lit && seen > elevation - margin_deg)
+            change = std::max(0.0, elevation - margin_deg) - seen;
+          if (change != 0.0) {
+            const double norm = wa * wa + wb * wb;
+            ha = static_cast<float>(std::clamp(ha + change * wa / norm, 0.0, 90.0));
+            hb = static_cast<float>(std::clamp(hb + change * wb / norm, 0.0, 90.0));
           }
         }
       }

@@ -29,6 +29,25 @@ expect_line "normals"
 run 0 inspect "$work/maps"
 expect_line "sound maps folder"
 
+echo "the maps folder holds the eight horizon maps"
+for direction in N NE E SE S SW W NW; do
+  [ -s "$work/maps/horizon/$direction.png" ] || fail "no horizon/$direction.png"
+done
+grep -q '"azimuth_deg": 135' "$work/maps/maps.json" || fail "maps.json lacks the SE direction"
+expect_line "horizon"
+[ ! -e "$work/maps/debug" ] || fail "debug/ written without --debug"
+
+echo "--debug adds the per-lamp images and their summary"
+run 0 process "$work/session" --out "$work/maps-debug" --debug
+for lamp in N NE E SE S SW W NW; do
+  for kind in threshold shadow labels ridges; do
+    [ -s "$work/maps-debug/debug/$lamp-$kind.png" ] || fail "no debug/$lamp-$kind.png"
+  done
+done
+grep -q '"ratio_threshold"' "$work/maps-debug/debug/summary.json" || fail "summary.json lacks thresholds"
+run 0 inspect "$work/maps-debug"
+expect_line "sound maps folder"
+
 echo "an existing maps folder is kept without --force"
 run 1 process "$work/session" --out "$work/maps"
 expect_line "already exists"

@@ -28,7 +28,7 @@ struct Events {
   cv::Mat valid;      // CV_8UC1: a ridge of the direction's own lamp
   cv::Mat height_mm;  // CV_32FC1: its height, combined with the neighbours' ridges
   cv::Mat point_mm;   // CV_32FC2: its occluding point
-  cv::Mat opposing;   // CV_8UC1: a ridge of one of the other five lamps that stops the walk
+  cv::Mat opposing;   // CV_8UC1: a ridge of an opposing lamp, which stops the walk
 };
 
 std::vector<cv::Point> ridge_pixels(const cv::Mat& ridge) {

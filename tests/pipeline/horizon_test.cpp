@@ -92,6 +92,7 @@ TEST(HorizonMaps, FirstRuleTakesTheNearestRidgeHighestRuleTheHighest) {
   const double near = std::atan(0.5 / distance_mm(100, 80)) * kDeg;
   const double far = std::atan(3.0 / distance_mm(100, 50)) * kDeg;
   ASSERT_GT(far, near);
+  bench.params.rule = HorizonParams::Rule::first_ridge;
   EXPECT_NEAR(at(bench.maps(), 0, 100), near, 0.05);
   bench.params.rule = HorizonParams::Rule::highest_ridge;
   EXPECT_NEAR(at(bench.maps(), 0, 100), far, 0.05);

@@ -62,7 +62,7 @@ TEST(Runner, MapsCarryTheSessionAndParameters) {
   EXPECT_EQ(maps.session_id, "analytic-bump");
   EXPECT_EQ(maps.session_sha256, "abc123");
   EXPECT_EQ(maps.pipeline_parameters["normals"]["min_lamps"], 3);
-  EXPECT_EQ(maps.pipeline_parameters["horizon"]["rule"], "first_ridge");
+  EXPECT_EQ(maps.pipeline_parameters["horizon"]["rule"], "highest_ridge");
   EXPECT_EQ(maps.pipeline_parameters["ridges"]["aperture_beta_deg"], 25.0);
   ASSERT_EQ(maps.directions.size(), 8u);
   EXPECT_EQ(maps.directions[1].name, "NE");

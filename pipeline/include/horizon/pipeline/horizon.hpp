@@ -16,10 +16,15 @@ struct HorizonParams {
     first_ridge,    // the paper's: the first valid ridge met walking toward the lamp
     highest_ridge,  // the highest horizon over every valid ridge within reach
   };
-  Rule rule = Rule::first_ridge;
+  // Measured on every preset (docs/quality.md), the highest ridge predicts
+  // novel lights' shadows slightly better and captured ones as well.
+  Rule rule = Rule::highest_ridge;
   // Heights of the direction's own lamp's ridges are averaged with its two
-  // neighbours' ridges within this radius.
-  double combine_radius_px = 5.0;
+  // neighbours' ridges within this radius. The paper's 5 px measured worse
+  // at novel lights on every preset than the neighbours' ridges touching the
+  // pixel (1 px): on a rounded rim the neighbours' ridges lie elsewhere on
+  // it, at other heights.
+  double combine_radius_px = 1.0;
   // Ridges of the lamps within this many steps of the opposite lamp stop the
   // walk: 2 is the paper's five lamps, 1 the three facing the direction
   // (the two at right angles see the bump's sides, whose ridges run along

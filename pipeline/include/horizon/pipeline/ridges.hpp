@@ -23,8 +23,10 @@ struct RidgeParams {
   // Rejected boundary pixels with ridge pixels on both sides within this
   // distance along the boundary are linked into the ridge.
   int link_gap_px = 2;
-  // Heights are averaged over ridge pixels of the same ridge within this radius.
-  double smoothing_radius_px = 3.0;
+  // Heights are averaged over ridge pixels of the same ridge within this
+  // radius. 1 px (the ridge's neighbours) measured better at novel lights on
+  // every preset than 3 px, which flattens corners and peaks.
+  double smoothing_radius_px = 1.0;
 };
 
 struct LampRidges {

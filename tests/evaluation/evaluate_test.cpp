@@ -51,7 +51,7 @@ TEST(Evaluate, ScoresEveryLightForEveryMapSet) {
   EXPECT_EQ(evaluation.size, cv::Size(400, 300));
   ASSERT_EQ(evaluation.map_sets.size(), 4U);
   EXPECT_EQ(evaluation.map_sets[0].id, "captured");
-  EXPECT_EQ(evaluation.map_sets[1].id, "captured-highest");
+  EXPECT_EQ(evaluation.map_sets[1].id, "captured-first");  // the default rule is highest_ridge
   for (const MapSetInfo& set : evaluation.map_sets) {
     EXPECT_TRUE(set.available) << set.id;
   }

@@ -1,5 +1,5 @@
-// Pipeline benchmarks, steps 1-4 of DESIGN.md (geometry, linearisation and
-// reference correction, normals) on in-memory sessions at 2, 12 and 24 MP, and
+// Pipeline benchmarks, stages 1-3 (geometry, linearisation and reference
+// correction, normals) on in-memory sessions at 2, 12 and 24 MP, and
 // the normal-integration baseline (integrate.hpp) at 2 and 12 MP.
 // Run: build/default/tests/bench/pipeline_bench --benchmark_min_time=1
 // Figures and their reading: docs/performance.md.
@@ -75,10 +75,25 @@ void BM_Normals(benchmark::State& state) {
   set_pixels(state, session);
 }
 
-void BM_Steps1To4(benchmark::State& state) {
+// Stages 1-3 as run_pipeline runs them (geometry from the checkerboard, the
+// eight corrections, normals); steps_bench.cpp times stages 4-8 and the whole.
+void BM_Stages1To3(benchmark::State& state) {
   const Session& session = session_at(state.range(0));
-  for (auto _ : state)
-    benchmark::DoNotOptimize(run_pipeline(session));
+  const auto& board = *session.manifest.geometry.checkerboard;
+  for (auto _ : state) {
+    const PlaneGeometry geometry = fit_checkerboard(
+        session.images.checkerboard, {board.inner_cols, board.inner_rows, board.square_mm});
+    std::vector<CorrectedImage> corrected;
+    std::vector<cv::Vec3d> lamps;
+    for (const SessionLamp& lamp : session.manifest.lamps) {
+      const LampImages images{session.images.target.at(lamp.name),
+                              session.images.white.at(lamp.name)};
+      corrected.push_back(correct_with_reference(images, cv::Mat(), session.manifest.camera,
+                                                 lamp.position_mm, geometry.px_to_mm));
+      lamps.push_back(lamp.position_mm);
+    }
+    benchmark::DoNotOptimize(estimate_normals(corrected, lamps, geometry.px_to_mm));
+  }
   set_pixels(state, session);
 }
 
@@ -127,7 +142,7 @@ void BM_HorizonsFromHeights(benchmark::State& state) {
 BENCHMARK(BM_Geometry)->HORIZON_SIZES;
 BENCHMARK(BM_LineariseAndCorrectOneLamp)->HORIZON_SIZES;
 BENCHMARK(BM_Normals)->HORIZON_SIZES;
-BENCHMARK(BM_Steps1To4)->HORIZON_SIZES;
+BENCHMARK(BM_Stages1To3)->HORIZON_SIZES;
 #define HORIZON_BASELINE_SIZES Arg(2)->Arg(12)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_IntegrateNormals)->HORIZON_BASELINE_SIZES;
 BENCHMARK(BM_HorizonsFromHeights)->HORIZON_BASELINE_SIZES;

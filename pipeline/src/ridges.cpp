@@ -1,7 +1,9 @@
 #include "horizon/pipeline/ridges.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 #include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
@@ -14,52 +16,93 @@ constexpr double kMarchStep = 0.5;  // pixels; finer than a pixel so corners are
 
 enum class State : std::uint8_t { unknown, lit, shadow };
 
+// std::lround (round half away from zero) without the library call, which
+// showed in profiles: x - trunc(x) is exact in double for pixel coordinates.
+int round_half_away(double x) {
+  const int t = static_cast<int>(x);
+  const double frac = x - t;
+  if (frac >= 0.5)
+    return t + 1;
+  if (frac <= -0.5)
+    return t - 1;
+  return t;
+}
+
 // Shadow regions that hold cast shadow (an attached-only region casts nothing
 // the walk could use), the lit pixels and the unknown ones, as one map.
 class StateMap {
  public:
   explicit StateMap(const LampShadows& shadows) {
-    cv::Mat labels;
-    const int count = cv::connectedComponents(shadows.shadow, labels, 8, CV_32S);
-    std::vector<bool> casts(static_cast<size_t>(count), false);
-    for (int row = 0; row < labels.rows; ++row) {
-      const int* label = labels.ptr<int>(row);
-      const std::uint8_t* cast = shadows.cast.ptr<std::uint8_t>(row);
-      for (int col = 0; col < labels.cols; ++col) {
-        if (cast[col])
-          casts[static_cast<size_t>(label[col])] = true;
-      }
-    }
-    state_.create(labels.size(), CV_8UC1);
-    cv::parallel_for_(cv::Range(0, labels.rows), [&](const cv::Range& rows) {
+    state_.create(shadows.shadow.size(), CV_8UC1);
+    cv::parallel_for_(cv::Range(0, state_.rows), [&](const cv::Range& rows) {
       for (int row = rows.start; row < rows.end; ++row) {
-        const int* label = labels.ptr<int>(row);
         const std::uint8_t* valid = shadows.valid.ptr<std::uint8_t>(row);
         const std::uint8_t* shadow = shadows.shadow.ptr<std::uint8_t>(row);
         auto* out = state_.ptr<std::uint8_t>(row);
-        for (int col = 0; col < labels.cols; ++col) {
-          State s = State::unknown;
-          if (shadow[col])
-            s = casts[static_cast<size_t>(label[col])] ? State::shadow : State::lit;
-          else if (valid[col])
-            s = State::lit;
-          out[col] = static_cast<std::uint8_t>(s);
+        for (int col = 0; col < state_.cols; ++col) {
+          // Shadow pixels are lit until a cast pixel's region reaches them.
+          out[col] =
+              static_cast<std::uint8_t>(shadow[col] || valid[col] ? State::lit : State::unknown);
         }
       }
     });
+    mark_cast_regions(shadows);
   }
 
   State at(double col, double row) const {
-    const int c = static_cast<int>(std::lround(col));
-    const int r = static_cast<int>(std::lround(row));
+    const int c = round_half_away(col);
+    const int r = round_half_away(row);
     if (c < 0 || r < 0 || c >= state_.cols || r >= state_.rows)
       return State::unknown;
     return static_cast<State>(state_.at<std::uint8_t>(r, c));
   }
-  bool region(int col, int row) const { return at(col, row) == State::shadow; }
+  bool region(int col, int row) const {
+    return state_.at<std::uint8_t>(row, col) == static_cast<std::uint8_t>(State::shadow);
+  }
+  const std::uint8_t* row_states(int row) const { return state_.ptr<std::uint8_t>(row); }
   cv::Size size() const { return state_.size(); }
 
  private:
+  // The 8-connected shadow regions holding a cast pixel, by flood fill from
+  // the cast pixels: the same regions as connected components give, at a
+  // cost in shadow pixels rather than image pixels.
+  void mark_cast_regions(const LampShadows& shadows) {
+    const auto shadow_code = static_cast<std::uint8_t>(State::shadow);
+    std::vector<cv::Point> stack;
+    for (int row = 0; row < state_.rows; ++row) {
+      const std::uint8_t* cast = shadows.cast.ptr<std::uint8_t>(row);
+      const std::uint8_t* state = state_.ptr<std::uint8_t>(row);
+      for (int col = 0; col < state_.cols; ++col) {
+        if (!cast[col] || state[col] == shadow_code)
+          continue;
+        state_.at<std::uint8_t>(row, col) = shadow_code;
+        stack.emplace_back(col, row);
+        fill(shadows.shadow, stack);
+      }
+    }
+  }
+
+  void fill(const cv::Mat& shadow, std::vector<cv::Point>& stack) {
+    const auto shadow_code = static_cast<std::uint8_t>(State::shadow);
+    while (!stack.empty()) {
+      const cv::Point p = stack.back();
+      stack.pop_back();
+      for (int dr = -1; dr <= 1; ++dr) {
+        const int r = p.y + dr;
+        if (r < 0 || r >= state_.rows)
+          continue;
+        const std::uint8_t* in = shadow.ptr<std::uint8_t>(r);
+        std::uint8_t* state = state_.ptr<std::uint8_t>(r);
+        for (int c = std::max(0, p.x - 1); c <= std::min(state_.cols - 1, p.x + 1); ++c) {
+          if (in[c] && state[c] != shadow_code) {
+            state[c] = shadow_code;
+            stack.emplace_back(c, r);
+          }
+        }
+      }
+    }
+  }
+
   cv::Mat state_;
 };
 
@@ -146,12 +189,18 @@ Candidate test_pixel(const StateMap& map, const cv::Matx33d& px_to_mm, const cv:
 
 // Rejected boundary pixels between ridge pixels on both sides within the gap
 // are linked into the ridge, with the mean height and point of the closest
-// such pair (the ridge the gap interrupts, not a nearby one).
-void link_gaps(const cv::Mat& boundary, LampRidges& out, int gap) {
-  const cv::Mat ridge = out.ridge.clone();
+// such pair (the ridge the gap interrupts, not a nearby one). Links are found
+// on the unlinked ridge first, then applied.
+void link_gaps(const std::vector<cv::Point>& rejected, LampRidges& out, int gap,
+               std::vector<cv::Point>& ridge_pixels) {
+  const cv::Mat& ridge = out.ridge;
+  struct Link {
+    cv::Point at;
+    float height;
+    cv::Vec2f point;
+  };
+  std::vector<Link> links;
   std::vector<cv::Point> near;
-  std::vector<cv::Point> rejected;
-  cv::findNonZero(boundary & ~ridge, rejected);
   for (const cv::Point& here : rejected) {
     const int row = here.y, col = here.x;
     near.clear();
@@ -180,42 +229,112 @@ void link_gaps(const cv::Mat& boundary, LampRidges& out, int gap) {
       continue;
     const cv::Point a = cv::Point(col, row) + near[static_cast<size_t>(best_i)];
     const cv::Point b = cv::Point(col, row) + near[static_cast<size_t>(best_j)];
-    out.height_mm.at<float>(row, col) =
-        0.5F * (out.height_mm.at<float>(a) + out.height_mm.at<float>(b));
-    out.point_mm.at<cv::Vec2f>(row, col) =
-        0.5F * (out.point_mm.at<cv::Vec2f>(a) + out.point_mm.at<cv::Vec2f>(b));
-    out.ridge.at<std::uint8_t>(row, col) = kOn;
+    links.push_back({here, 0.5F * (out.height_mm.at<float>(a) + out.height_mm.at<float>(b)),
+                     0.5F * (out.point_mm.at<cv::Vec2f>(a) + out.point_mm.at<cv::Vec2f>(b))});
+  }
+  for (const Link& link : links) {
+    out.height_mm.at<float>(link.at) = link.height;
+    out.point_mm.at<cv::Vec2f>(link.at) = link.point;
+    out.ridge.at<std::uint8_t>(link.at) = kOn;
+    ridge_pixels.push_back(link.at);
     ++out.accepted;
   }
 }
 
+// Ridge pixels in row-major order with each row's range, so neighbours are
+// found by binary search (ridges are sparse: no full-image label map).
+class SparseRidge {
+ public:
+  SparseRidge(std::vector<cv::Point> pixels, int rows) : pixels_(std::move(pixels)) {
+    std::sort(pixels_.begin(), pixels_.end(), [](const cv::Point& a, const cv::Point& b) {
+      return a.y != b.y ? a.y < b.y : a.x < b.x;
+    });
+    row_begin_.assign(static_cast<size_t>(rows) + 1, 0);
+    for (const cv::Point& p : pixels_)
+      ++row_begin_[static_cast<size_t>(p.y) + 1];
+    for (size_t r = 1; r < row_begin_.size(); ++r)
+      row_begin_[r] += row_begin_[r - 1];
+  }
+  const std::vector<cv::Point>& pixels() const { return pixels_; }
+  int rows() const { return static_cast<int>(row_begin_.size()) - 1; }
+  // Indices [first, last) of the pixels of `row` with columns in [from, to].
+  std::pair<size_t, size_t> span(int row, int from, int to) const {
+    const auto begin = pixels_.begin() + static_cast<std::ptrdiff_t>(row_begin_[row]);
+    const auto end = pixels_.begin() + static_cast<std::ptrdiff_t>(row_begin_[row + 1]);
+    const auto first =
+        std::lower_bound(begin, end, from, [](const cv::Point& p, int c) { return p.x < c; });
+    const auto last =
+        std::upper_bound(first, end, to, [](int c, const cv::Point& p) { return c < p.x; });
+    return {static_cast<size_t>(first - pixels_.begin()),
+            static_cast<size_t>(last - pixels_.begin())};
+  }
+
+ private:
+  std::vector<cv::Point> pixels_;
+  std::vector<size_t> row_begin_;
+};
+
+// 8-connected ridge labels by union-find over the sparse pixels.
+std::vector<size_t> ridge_labels(const SparseRidge& ridge) {
+  const std::vector<cv::Point>& px = ridge.pixels();
+  std::vector<size_t> parent(px.size());
+  for (size_t i = 0; i < px.size(); ++i)
+    parent[i] = i;
+  const auto find = [&](size_t i) {
+    while (parent[i] != i)
+      i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (size_t i = 0; i < px.size(); ++i) {
+    if (px[i].y == 0)
+      continue;
+    const auto [first, last] = ridge.span(px[i].y - 1, px[i].x - 1, px[i].x + 1);
+    for (size_t j = first; j < last; ++j)
+      parent[find(j)] = find(i);
+    if (i > 0 && px[i - 1].y == px[i].y && px[i - 1].x == px[i].x - 1)
+      parent[find(i - 1)] = find(i);
+  }
+  for (size_t i = 0; i < px.size(); ++i)
+    parent[i] = find(i);
+  return parent;
+}
+
 // Low-pass filter of the heights along each ridge: the mean over the pixels of
 // the same connected ridge within the radius.
-void smooth_heights(LampRidges& out, double radius) {
-  cv::Mat labels;
-  cv::connectedComponents(out.ridge, labels, 8, CV_32S);
-  const cv::Mat heights = out.height_mm.clone();
+void smooth_heights(LampRidges& out, const SparseRidge& ridge, double radius) {
+  const std::vector<cv::Point>& px = ridge.pixels();
+  const std::vector<size_t> label = ridge_labels(ridge);
+  std::vector<float> heights(px.size());
+  for (size_t i = 0; i < px.size(); ++i)
+    heights[i] = out.height_mm.at<float>(px[i]);
   const int reach = static_cast<int>(std::floor(radius));
-  std::vector<cv::Point> pixels;
-  cv::findNonZero(out.ridge, pixels);
-  for (const cv::Point& here : pixels) {
-    const int row = here.y, col = here.x;
-    const int label = labels.at<int>(row, col);
+  for (size_t i = 0; i < px.size(); ++i) {
+    const int row = px[i].y, col = px[i].x;
     double sum = 0.0;
     int n = 0;
     for (int dr = -reach; dr <= reach; ++dr) {
-      for (int dc = -reach; dc <= reach; ++dc) {
-        const int r = row + dr, c = col + dc;
-        if (dr * dr + dc * dc > radius * radius || r < 0 || c < 0 || r >= labels.rows ||
-            c >= labels.cols || labels.at<int>(r, c) != label)
+      const int r = row + dr;
+      if (r < 0 || r >= ridge.rows())
+        continue;
+      const auto [first, last] = ridge.span(r, col - reach, col + reach);
+      for (size_t j = first; j < last; ++j) {
+        const int dc = px[j].x - col;
+        if (dr * dr + dc * dc > radius * radius || label[j] != label[i])
           continue;
-        sum += heights.at<float>(r, c);
+        sum += heights[j];
         ++n;
       }
     }
-    out.height_mm.at<float>(row, col) = static_cast<float>(sum / n);
+    out.height_mm.at<float>(px[i]) = static_cast<float>(sum / n);
   }
 }
+
+// What the test found in one row.
+struct RowFinds {
+  int candidates = 0;
+  std::vector<cv::Point> accepted;
+  std::vector<cv::Point> rejected;  // boundary pixels that failed a test
+};
 
 }  // namespace
 
@@ -228,26 +347,40 @@ LampRidges find_ridges(const LampShadows& shadows, const cv::Vec3d& lamp_mm,
   out.ridge = cv::Mat::zeros(size, CV_8UC1);
   out.height_mm = cv::Mat::zeros(size, CV_32FC1);
   out.point_mm = cv::Mat::zeros(size, CV_32FC2);
-  cv::Mat boundary = cv::Mat::zeros(size, CV_8UC1);
+  std::vector<RowFinds> finds(static_cast<size_t>(size.height));
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
+      const std::uint8_t* state = map.row_states(row);
+      RowFinds& found = finds[static_cast<size_t>(row)];
       for (int col = 0; col < size.width; ++col) {
+        // Only pixels of cast regions can be ridge candidates.
+        if (state[col] != static_cast<std::uint8_t>(State::shadow))
+          continue;
         const Candidate c = test_pixel(map, px_to_mm, mm_to_px, lamp_mm, params, col, row);
         if (!c.boundary)
           continue;
-        boundary.at<std::uint8_t>(row, col) = kOn;
-        if (!c.accepted)
+        ++found.candidates;
+        if (!c.accepted) {
+          found.rejected.emplace_back(col, row);
           continue;
+        }
+        found.accepted.emplace_back(col, row);
         out.ridge.at<std::uint8_t>(row, col) = kOn;
         out.height_mm.at<float>(row, col) = c.height_mm;
         out.point_mm.at<cv::Vec2f>(row, col) = c.point_mm;
       }
     }
   });
-  out.candidates = cv::countNonZero(boundary);
-  out.accepted = cv::countNonZero(out.ridge);
-  link_gaps(boundary, out, params.link_gap_px);
-  smooth_heights(out, params.smoothing_radius_px);
+  std::vector<cv::Point> rejected, ridge_pixels;
+  for (const RowFinds& found : finds) {
+    out.candidates += found.candidates;
+    rejected.insert(rejected.end(), found.rejected.begin(), found.rejected.end());
+    ridge_pixels.insert(ridge_pixels.end(), found.accepted.begin(), found.accepted.end());
+  }
+  out.accepted = static_cast<int>(ridge_pixels.size());
+  link_gaps(rejected, out, params.link_gap_px, ridge_pixels);
+  smooth_heights(out, SparseRidge(std::move(ridge_pixels), size.height),
+                 params.smoothing_radius_px);
   return out;
 }
 

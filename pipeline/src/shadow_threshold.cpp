@@ -2,51 +2,79 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "uniform_histogram.hpp"
 
 namespace horizon::pipeline {
 namespace {
 
+// Applies `visit` to every masked value, row by row.
+template <typename Visit>
+void for_each_masked(const cv::Mat& values, const cv::Mat& mask, Visit&& visit) {
+  for (int row = 0; row < values.rows; ++row) {
+    const float* v = values.ptr<float>(row);
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(row);
+    for (int col = 0; col < values.cols; ++col) {
+      if (m[col])
+        visit(v[col]);
+    }
+  }
+}
+
+// What one pass over the masked values gives: their count, how many are
+// below 0 and the largest.
+struct MaskedStats {
+  double total = 0.0;
+  double below = 0.0;
+  double largest = 0.0;
+};
+
+MaskedStats masked_stats(const cv::Mat& values, const cv::Mat& mask) {
+  std::int64_t total = 0, below = 0;
+  float largest = -std::numeric_limits<float>::infinity();
+  for_each_masked(values, mask, [&](float v) {
+    ++total;
+    below += v < 0.0F ? 1 : 0;
+    largest = v > largest ? v : largest;
+  });
+  MaskedStats stats;
+  stats.total = static_cast<double>(total);
+  stats.below = static_cast<double>(below);
+  stats.largest = total > 0 ? largest : 0.0;
+  return stats;
+}
+
 // Counts of the masked values in `bins` equal bins over [0, top); values below
-// 0 count in the first bin and values at or above `top` in the last, as
-// cv::calcHist (which is fast on large images) leaves them out.
+// 0 count in the first bin and values at or above `top` in the last.
 std::vector<double> histogram(const cv::Mat& values, const cv::Mat& mask, int bins, double top,
-                              double total, double below) {
-  cv::Mat hist;
-  const int channels[] = {0};
-  const int sizes[] = {bins};
-  const float range[] = {0.0F, static_cast<float>(top)};
-  const float* ranges[] = {range};
-  cv::calcHist(&values, 1, channels, mask, hist, 1, sizes, ranges);
+                              const MaskedStats& stats) {
+  detail::UniformHistogram hist(bins, top);
+  for_each_masked(values, mask, [&](float v) { hist.add(v); });
   std::vector<double> counts(static_cast<size_t>(bins));
   double inside = 0.0;
   for (int i = 0; i < bins; ++i) {
-    counts[static_cast<size_t>(i)] = hist.at<float>(i);
-    inside += hist.at<float>(i);
+    counts[static_cast<size_t>(i)] = static_cast<double>(hist[i]);
+    inside += static_cast<double>(hist[i]);
   }
-  counts.front() += below;
-  counts.back() += std::max(0.0, total - inside - below);
+  counts.front() += stats.below;
+  counts.back() += std::max(0.0, stats.total - inside - stats.below);
   return counts;
-}
-
-double count_below_zero(const cv::Mat& values, const cv::Mat& mask) {
-  return static_cast<double>(cv::countNonZero((values < 0.0F) & mask));
 }
 
 // The value below which `fraction` of the masked values lie, to 1/8192 of the
 // largest value.
-double value_at_percentile(const cv::Mat& values, const cv::Mat& mask, double total, double below,
+double value_at_percentile(const cv::Mat& values, const cv::Mat& mask, const MaskedStats& stats,
                            double fraction) {
-  double largest = 0.0;
-  cv::minMaxLoc(values, nullptr, &largest, nullptr, nullptr, mask);
+  const double largest = stats.largest;
   if (largest <= 0.0)
     return 0.0;
   constexpr int kFine = 8192;
   const double top = std::nextafter(largest, std::numeric_limits<double>::infinity());
-  const std::vector<double> fine = histogram(values, mask, kFine, top, total, below);
-  const double wanted = fraction * total;
+  const std::vector<double> fine = histogram(values, mask, kFine, top, stats);
+  const double wanted = fraction * stats.total;
   double seen = 0.0;
   for (int i = 0; i < kFine; ++i) {
     seen += fine[static_cast<size_t>(i)];
@@ -109,16 +137,16 @@ ShadowThreshold histogram_threshold(const cv::Mat& corrected, const cv::Mat& val
     throw std::invalid_argument("shadow threshold needs a CV_32FC1 image and a CV_8UC1 mask");
   }
   ShadowThreshold result;
-  const double total = cv::countNonZero(valid);
+  const MaskedStats stats = masked_stats(corrected, valid);
+  const double total = stats.total;
   if (total == 0)
     return result;
-  const double below = count_below_zero(corrected, valid);
-  const double top = value_at_percentile(corrected, valid, total, below, params.range_percentile);
+  const double top = value_at_percentile(corrected, valid, stats, params.range_percentile);
   if (top <= 0.0)
     return result;
   result.bin_width = top / params.bins;
-  result.smoothed = smooth(histogram(corrected, valid, params.bins, top, total, below),
-                           params.smoothing_sigma_bins);
+  result.smoothed =
+      smooth(histogram(corrected, valid, params.bins, top, stats), params.smoothing_sigma_bins);
   const int mode = brightest_mode(result.smoothed);
   const int peak = first_peak(result.smoothed, params.min_peak_bin_fraction * total);
   const int valley = peak >= 0 && peak < mode ? first_valley(result.smoothed, peak) : -1;

@@ -1,23 +1,66 @@
 #include "horizon/pipeline/shadows.hpp"
 
 #include <algorithm>
-#include <opencv2/imgproc.hpp>
+#include <cstdint>
+#include <mutex>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "uniform_histogram.hpp"
 
 namespace horizon::pipeline {
 namespace {
 
 constexpr std::uint8_t kOn = 255;
+constexpr int kMedianBins = 4096;
 
-// Fills ratio, attached and the mask of pixels whose ratio is meaningful.
+// Runs body(rows, sums) on OpenCV's workers, each range with its own sums,
+// merged into `total` as the ranges finish (histograms per worker instead of
+// one calcHist pass over the whole image each).
+template <typename Sums, typename Body>
+void parallel_rows(int rows, Sums& total, Body&& body) {
+  std::mutex merging;
+  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+    Sums sums = total.empty_like();
+    body(range, sums);
+    const std::lock_guard<std::mutex> lock(merging);
+    total.merge(sums);
+  });
+}
+
+// What the first pass counts besides the per-pixel results.
+struct FirstPassSums {
+  explicit FirstPassSums(double ratio_range) : range(ratio_range), ratios(kMedianBins, range) {}
+  FirstPassSums empty_like() const { return FirstPassSums(range); }
+  void merge(const FirstPassSums& other) {
+    known += other.known;
+    no_normal += other.no_normal;
+    ratios.merge(other.ratios);
+  }
+  double range;
+  std::int64_t known = 0;      // pixels with a ratio
+  std::int64_t no_normal = 0;  // valid pixels without a normal
+  detail::UniformHistogram ratios;
+};
+
+// Per-pixel buffers of one lamp's detection beyond its outputs.
+struct Work {
+  cv::Mat has_ratio;  // CV_8UC1: 255 where the ratio is meaningful
+  cv::Mat cosines;    // CV_32FC1: n . l, only where has_ratio
+};
+
+// Fills ratio, attached, valid and the mask of pixels whose ratio is
+// meaningful in one pass, every pixel written (no zeroing pass first), and
+// counts the ratios' histogram for their median.
 void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
                          const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm,
-                         const ShadowParams& params, LampShadows& out, cv::Mat& has_ratio,
-                         cv::Mat& cosines) {
+                         const ShadowParams& params, LampShadows& out, Work& work,
+                         FirstPassSums& sums) {
   const cv::Size size = image.value.size();
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+  const auto range = static_cast<float>(params.ratio_range);
+  parallel_rows(size.height, sums, [&](const cv::Range& rows, FirstPassSums& part) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* value = image.value.ptr<float>(row);
       const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
@@ -26,9 +69,18 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
       const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
       float* ratio = out.ratio.ptr<float>(row);
       std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
-      std::uint8_t* known = has_ratio.ptr<std::uint8_t>(row);
-      float* cosine_out = cosines.ptr<float>(row);
+      std::uint8_t* valid = out.valid.ptr<std::uint8_t>(row);
+      std::uint8_t* known = work.has_ratio.ptr<std::uint8_t>(row);
+      float* cosine_out = work.cosines.ptr<float>(row);
       for (int col = 0; col < size.width; ++col) {
+        ratio[col] = 0.0F;
+        attached[col] = 0;
+        known[col] = 0;
+        // Pixels without a normal are classified by grey level (bitwise, as
+        // the masks were combined before).
+        const auto no_normal = static_cast<std::uint8_t>(image_ok[col] & ~normal_ok[col]);
+        valid[col] = no_normal;
+        part.no_normal += no_normal ? 1 : 0;
         if (!image_ok[col] || !normal_ok[col])
           continue;
         const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
@@ -36,53 +88,71 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
         const float cosine = normal[col].dot(ray.direction);
         if (cosine <= params.attached_max_cosine) {
           attached[col] = kOn;
+          valid[col] = kOn;
           continue;
         }
         cosine_out[col] = cosine;
         const float predicted = albedo[col] * cosine;
-        ratio[col] = std::min(value[col] / predicted, static_cast<float>(params.ratio_range));
+        ratio[col] = std::min(value[col] / predicted, range);
         known[col] = kOn;
+        valid[col] = kOn;
+        ++part.known;
+        part.ratios.add(ratio[col]);
       }
     }
   });
 }
 
-// The median of the masked values within [0, top), to 1/4096 of `top`
-// (cv::calcHist is fast on large images; sorting them is not); -1 when fewer
-// than `at_least` values are masked.
-double masked_median(const cv::Mat& values, const cv::Mat& mask, double top, double at_least) {
-  cv::Mat hist;
-  const int channels[] = {0};
-  constexpr int kBins = 4096;
-  const int sizes[] = {kBins};
-  const float range[] = {0.0F, static_cast<float>(top)};
-  const float* ranges[] = {range};
-  cv::calcHist(&values, 1, channels, mask, hist, 1, sizes, ranges);
-  const double total = cv::sum(hist)[0];
+// The median of a histogram's values over [0, top) (bin centres, to
+// 1/bins of `top`); -1 when fewer than `at_least` values fell in it.
+double histogram_median(const detail::UniformHistogram& hist, double top, double at_least) {
+  const double total = static_cast<double>(hist.total());
   if (total <= 0.0 || total < at_least)
     return -1.0;
   double seen = 0.0;
-  for (int i = 0; i < kBins; ++i) {
-    seen += hist.at<float>(i);
+  for (int i = 0; i < hist.bins(); ++i) {
+    seen += static_cast<double>(hist[i]);
     if (seen >= 0.5 * total)
-      return (i + 0.5) * top / kBins;
+      return (i + 0.5) * top / hist.bins();
   }
   return top;
 }
+
+struct AmbientSums {
+  explicit AmbientSums(double lit_level) : top(lit_level), values(kMedianBins, top) {}
+  AmbientSums empty_like() const { return AmbientSums(top); }
+  void merge(const AmbientSums& other) { values.merge(other.values); }
+  double top;
+  detail::UniformHistogram values;
+};
 
 // The lit level (the median ratio: 1 when the normals fit) and the light that
 // reaches shadows (stray light and interreflection, in units of the albedo:
 // the median of ratio x n.l over pixels clearly in shadow while facing the
 // lamp). Without enough such pixels the ambient is unknown (negative).
-void measure_levels(const cv::Mat& ratio, const cv::Mat& has_ratio, const cv::Mat& cosines,
-                    const ShadowParams& params, LampShadows& out) {
-  const double known = cv::countNonZero(has_ratio);
-  const double lit = masked_median(ratio, has_ratio, params.ratio_range, 1.0);
+void measure_levels(const Work& work, const FirstPassSums& first, const ShadowParams& params,
+                    LampShadows& out) {
+  const double known = static_cast<double>(first.known);
+  const double lit = histogram_median(first.ratios, params.ratio_range, 1.0);
   out.lit_level = lit > 0.0 ? lit : 1.0;
-  const cv::Mat in_shadow =
-      has_ratio & (cosines >= params.ambient_min_cosine) & (ratio < 0.5 * out.lit_level);
-  out.ambient = masked_median(ratio.mul(cosines), in_shadow, out.lit_level,
-                              std::max(1.0, params.min_shadow_fraction * known));
+  // Thresholds compared in float, as cv::compare compares a float image
+  // with a scalar.
+  const auto min_cosine = static_cast<float>(params.ambient_min_cosine);
+  const auto dark = static_cast<float>(0.5 * out.lit_level);
+  AmbientSums sums(out.lit_level);
+  parallel_rows(out.ratio.rows, sums, [&](const cv::Range& rows, AmbientSums& part) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      const float* r = out.ratio.ptr<float>(row);
+      const float* c = work.cosines.ptr<float>(row);
+      const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+      for (int col = 0; col < out.ratio.cols; ++col) {
+        if (ok[col] && c[col] >= min_cosine && r[col] < dark)
+          part.values.add(r[col] * c[col]);
+      }
+    }
+  });
+  out.ambient = histogram_median(sums.values, out.lit_level,
+                                 std::max(1.0, params.min_shadow_fraction * known));
 }
 
 // The paper's histogram minimisation on the ratio when it finds a clear,
@@ -108,47 +178,80 @@ void choose_ratio_threshold(const cv::Mat& has_ratio, const ShadowParams& params
 // grazes the surface, below halfway between the lit level and what the
 // ambient alone gives at that n . l. There the ambient is a large part of what
 // a lit pixel shows, so a single threshold on the ratio would miss the shadow.
-cv::Mat dark_by_ratio(const LampShadows& out, const cv::Mat& has_ratio, const cv::Mat& cosines,
-                      const ShadowParams& params) {
-  cv::Mat dark = cv::Mat::zeros(out.ratio.size(), CV_8UC1);
+// Pixels without a normal are dark below the grey-level threshold. Writes the
+// dark pixels that are not attached (the cast candidates) as 1 into `cast`.
+void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, const Work& work,
+                          const ShadowParams& params, LampShadows& out) {
   const double cap = params.max_grazing_threshold * out.lit_level;
-  cv::parallel_for_(cv::Range(0, dark.rows), [&](const cv::Range& rows) {
+  const auto grey = static_cast<float>(out.grey.value);
+  cv::parallel_for_(cv::Range(0, out.ratio.rows), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const float* c = cosines.ptr<float>(row);
-      const std::uint8_t* ok = has_ratio.ptr<std::uint8_t>(row);
-      std::uint8_t* d = dark.ptr<std::uint8_t>(row);
-      for (int col = 0; col < dark.cols; ++col) {
-        if (!ok[col])
-          continue;
-        double threshold = out.ratio_threshold;
-        if (out.ambient > 0.0) {
-          const double grazing = 0.5 * (out.lit_level + out.ambient / c[col]);
-          threshold = std::max(threshold, std::min(grazing, cap));
+      const float* c = work.cosines.ptr<float>(row);
+      const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+      const float* value = image.value.ptr<float>(row);
+      const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
+      const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
+      const std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
+      std::uint8_t* cast = out.cast.ptr<std::uint8_t>(row);
+      for (int col = 0; col < out.ratio.cols; ++col) {
+        bool dark = false;
+        if (ok[col]) {
+          double threshold = out.ratio_threshold;
+          if (out.ambient > 0.0) {
+            const double grazing = 0.5 * (out.lit_level + out.ambient / c[col]);
+            threshold = std::max(threshold, std::min(grazing, cap));
+          }
+          dark = r[col] < threshold;
+        } else if ((image_ok[col] & ~normal_ok[col]) != 0) {
+          dark = value[col] < grey;
         }
-        d[col] = r[col] < threshold ? kOn : 0;
+        cast[col] = dark && !attached[col] ? 1 : 0;
       }
     }
   });
-  return dark;
 }
 
-// Cast shadow without the connected regions smaller than `min_area`.
-cv::Mat drop_small_regions(const cv::Mat& mask, int min_area) {
-  cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  std::vector<std::uint8_t> keep(static_cast<size_t>(count), 0);
-  for (int label = 1; label < count; ++label) {
-    keep[static_cast<size_t>(label)] = stats.at<int>(label, cv::CC_STAT_AREA) >= min_area ? kOn : 0;
+// The 8-connected region of candidate (1) pixels from `seed`, marked 2 as it
+// is visited; returns its pixels.
+void collect_region(cv::Mat& mask, cv::Point seed, std::vector<cv::Point>& region,
+                    std::vector<cv::Point>& stack) {
+  region.clear();
+  mask.at<std::uint8_t>(seed) = 2;
+  stack.push_back(seed);
+  while (!stack.empty()) {
+    const cv::Point p = stack.back();
+    stack.pop_back();
+    region.push_back(p);
+    for (int r = std::max(0, p.y - 1); r <= std::min(mask.rows - 1, p.y + 1); ++r) {
+      std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+      for (int c = std::max(0, p.x - 1); c <= std::min(mask.cols - 1, p.x + 1); ++c) {
+        if (m[c] == 1) {
+          m[c] = 2;
+          stack.emplace_back(c, r);
+        }
+      }
+    }
   }
-  cv::Mat out(mask.size(), CV_8UC1);
-  for (int row = 0; row < mask.rows; ++row) {
-    const int* label = labels.ptr<int>(row);
-    std::uint8_t* o = out.ptr<std::uint8_t>(row);
-    for (int col = 0; col < mask.cols; ++col)
-      o[col] = keep[static_cast<size_t>(label[col])];
+}
+
+// Cast shadow without the 8-connected regions smaller than `min_area`: the
+// candidates (1) become 255 or 0 by region. Flood fill instead of connected
+// components: cast shadow is a small part of the image, and no label image
+// is needed.
+void drop_small_regions(cv::Mat& cast, int min_area) {
+  std::vector<cv::Point> region, stack;
+  for (int row = 0; row < cast.rows; ++row) {
+    const std::uint8_t* m = cast.ptr<std::uint8_t>(row);
+    for (int col = 0; col < cast.cols; ++col) {
+      if (m[col] != 1)
+        continue;
+      collect_region(cast, {col, row}, region, stack);
+      const std::uint8_t keep = static_cast<int>(region.size()) >= min_area ? kOn : 0;
+      for (const cv::Point& p : region)
+        cast.at<std::uint8_t>(p) = keep;
+    }
   }
-  return out;
 }
 
 }  // namespace
@@ -161,23 +264,25 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
     throw std::invalid_argument("shadow detection needs normal maps the size of the image");
   }
   LampShadows out;
-  out.ratio = cv::Mat::zeros(size, CV_32FC1);
-  out.attached = cv::Mat::zeros(size, CV_8UC1);
-  cv::Mat has_ratio = cv::Mat::zeros(size, CV_8UC1);
-  cv::Mat cosines = cv::Mat::zeros(size, CV_32FC1);
-  predict_and_compare(image, maps, lamp_mm, px_to_mm, params, out, has_ratio, cosines);
-  measure_levels(out.ratio, has_ratio, cosines, params, out);
-  choose_ratio_threshold(has_ratio, params, out);
+  // Every pixel of these is written by the passes below.
+  out.ratio.create(size, CV_32FC1);
+  out.attached.create(size, CV_8UC1);
+  out.valid.create(size, CV_8UC1);
+  out.cast.create(size, CV_8UC1);
+  Work work;
+  work.has_ratio.create(size, CV_8UC1);
+  work.cosines.create(size, CV_32FC1);
+  FirstPassSums first(params.ratio_range);
+  predict_and_compare(image, maps, lamp_mm, px_to_mm, params, out, work, first);
+  measure_levels(work, first, params, out);
+  choose_ratio_threshold(work.has_ratio, params, out);
 
   // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
   // anyway) the paper's grey-level threshold decides.
-  const cv::Mat no_normal = image.valid & ~maps.valid;
-  if (cv::countNonZero(no_normal) > 0)
+  if (first.no_normal > 0)
     out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
-  const cv::Mat dark_by_grey = no_normal & (image.value < out.grey.value);
-  out.valid = has_ratio | out.attached | no_normal;
-  out.shadow = dark_by_ratio(out, has_ratio, cosines, params) | dark_by_grey | out.attached;
-  out.cast = drop_small_regions(out.shadow & ~out.attached, params.min_cast_area_px);
+  mark_cast_candidates(image, maps, work, params, out);
+  drop_small_regions(out.cast, params.min_cast_area_px);
   out.shadow = out.cast | out.attached;
   return out;
 }

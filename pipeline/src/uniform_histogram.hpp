@@ -1,0 +1,52 @@
+#pragma once
+
+// Histograms of float values in uniform bins over [0, top), binned exactly as
+// cv::calcHist bins them (the results must not change with it), but filled in
+// the passes that compute the values instead of one calcHist pass each.
+
+#include <algorithm>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace horizon::pipeline::detail {
+
+class UniformHistogram {
+ public:
+  // calcHist takes its range as float; the scale is computed in double.
+  UniformHistogram(int bins, double top)
+      : counts_(static_cast<size_t>(bins), 0),
+        top_(static_cast<double>(static_cast<float>(top))),
+        scale_(bins / top_) {}
+
+  void add(float value) {
+    const double v = value;
+    if (v < 0.0 || v >= top_)
+      return;  // calcHist leaves values outside the range out
+    const int bins = static_cast<int>(counts_.size());
+    const int index = std::clamp(cvFloor(v * scale_), 0, bins - 1);
+    ++counts_[static_cast<size_t>(index)];
+  }
+
+  // Adds another histogram of the same bins (per-worker histograms).
+  void merge(const UniformHistogram& other) {
+    for (size_t i = 0; i < counts_.size(); ++i)
+      counts_[i] += other.counts_[i];
+  }
+
+  int bins() const { return static_cast<int>(counts_.size()); }
+  std::int64_t operator[](int i) const { return counts_[static_cast<size_t>(i)]; }
+  std::int64_t total() const {
+    std::int64_t sum = 0;
+    for (const std::int64_t c : counts_)
+      sum += c;
+    return sum;
+  }
+
+ private:
+  std::vector<std::int64_t> counts_;
+  double top_;
+  double scale_;
+};
+
+}  // namespace horizon::pipeline::detail

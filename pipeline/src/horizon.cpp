@@ -5,9 +5,11 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/io/directions.hpp"
+#include "rounding.hpp"
 
 namespace horizon::pipeline {
 namespace {
@@ -23,12 +25,21 @@ int wrap(int k) {
   return ((k % kDirections) + kDirections) % kDirections;
 }
 
+struct Ridge {
+  cv::Vec2f point;
+  float height;
+};
+
+// Ridge pixels by index (row * cols + col): ridges are sparse, so their
+// heights and points are kept per pixel without full-image maps.
+using RidgeAt = std::unordered_map<int, Ridge>;
+
 // What the walk meets at a pixel, for one direction.
 struct Events {
-  cv::Mat valid;      // CV_8UC1: a ridge of the direction's own lamp
-  cv::Mat height_mm;  // CV_32FC1: its height, combined with the neighbours' ridges
-  cv::Mat point_mm;   // CV_32FC2: its occluding point
-  cv::Mat opposing;   // CV_8UC1: a ridge of one of the other five lamps that stops the walk
+  cv::Mat valid;     // CV_8UC1: a ridge of the direction's own lamp
+  RidgeAt ridges;    // at the valid pixels: the height, combined with the
+                     // neighbours' ridges, and the occluding point
+  cv::Mat opposing;  // CV_8UC1: a ridge of one of the other five lamps that stops the walk
 };
 
 std::vector<cv::Point> ridge_pixels(const cv::Mat& ridge) {
@@ -38,14 +49,17 @@ std::vector<cv::Point> ridge_pixels(const cv::Mat& ridge) {
 }
 
 // The height of each of the own lamp's ridge pixels averaged with the ridge
-// pixels of its two neighbours within the radius (ridges are sparse: a loop
-// over them costs far less than filtering whole images).
-cv::Mat combined_heights(int k, const std::vector<LampRidges>& ridges, double radius) {
+// pixels of its two neighbours within the radius, with its occluding point
+// (ridges are sparse: a loop over them costs far less than filtering whole
+// images).
+RidgeAt combined_ridges(int k, const std::vector<LampRidges>& ridges,
+                        const std::vector<cv::Point>& own_pixels, double radius) {
   const LampRidges& own = ridges[static_cast<size_t>(k)];
-  cv::Mat out = cv::Mat::zeros(own.ridge.size(), CV_32FC1);
+  RidgeAt out;
+  out.reserve(own_pixels.size() * 3);
   const int reach = static_cast<int>(std::floor(radius));
   const cv::Rect image({0, 0}, own.ridge.size());
-  for (const cv::Point& p : ridge_pixels(own.ridge)) {
+  for (const cv::Point& p : own_pixels) {
     double sum = 0.0;
     int count = 0;
     for (const int n : {k - 1, k, k + 1}) {
@@ -61,69 +75,89 @@ cv::Mat combined_heights(int k, const std::vector<LampRidges>& ridges, double ra
         }
       }
     }
-    out.at<float>(p) = static_cast<float>(sum / std::max(count, 1));
+    out[p.y * own.ridge.cols + p.x] = {own.point_mm.at<cv::Vec2f>(p),
+                                       static_cast<float>(sum / std::max(count, 1))};
   }
   return out;
 }
 
 // A ridge one pixel wide and 8-connected can be crossed diagonally by a line
 // without a common pixel; grown by a 4-neighbour cross it cannot. The grown
-// pixels take the ridge's height and occluding point.
-void thicken(cv::Mat& mask, cv::Mat& height, cv::Mat& point) {
-  const std::vector<cv::Point> source = ridge_pixels(mask);
+// pixels take the ridge's height and occluding point (the highest source's,
+// the first in row-major order among equals).
+void thicken(cv::Mat& mask, RidgeAt& at, const std::vector<cv::Point>& source) {
   const cv::Rect image({0, 0}, mask.size());
-  const cv::Mat original = mask.clone();
+  RidgeAt grown;
+  grown.reserve(source.size() * 2);
   for (const cv::Point& p : source) {
-    const float h = height.at<float>(p);
-    const cv::Vec2f at = point.at<cv::Vec2f>(p);
+    const Ridge ridge = at.at(p.y * mask.cols + p.x);
     for (const cv::Point d :
          {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
       const cv::Point q = p + d;
-      if (!image.contains(q) || original.at<std::uint8_t>(q))
+      const int key = q.y * mask.cols + q.x;
+      if (!image.contains(q) || at.count(key))
         continue;
-      if (mask.at<std::uint8_t>(q) && height.at<float>(q) >= h)
+      const auto [it, added] = grown.try_emplace(key, ridge);
+      if (!added && it->second.height >= ridge.height)
         continue;  // a higher neighbour grew here already
-      mask.at<std::uint8_t>(q) = 255;
-      height.at<float>(q) = h;
-      point.at<cv::Vec2f>(q) = at;
+      it->second = ridge;
     }
+  }
+  for (const auto& [key, ridge] : grown) {
+    mask.at<std::uint8_t>(key / mask.cols, key % mask.cols) = 255;
+    at.emplace(key, ridge);
   }
 }
 
-cv::Mat thicken(const cv::Mat& mask) {
-  cv::Mat out;
-  cv::dilate(mask, out, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
-  return out;
+// Opposing ridges (lamps on the far side) stop the walk, except inside the
+// region all three valid lamps left in shadow (there the surface is lower
+// than the ridges around it); grown by a 4-neighbour cross, never on a valid
+// ridge. One pass instead of a full-image temporary per mask operation.
+cv::Mat opposing_ridges(int k, const std::vector<LampShadows>& shadows,
+                        const std::vector<LampRidges>& ridges, const cv::Mat& valid,
+                        int opposing_span) {
+  const cv::Size size = valid.size();
+  cv::Mat stops(size, CV_8UC1);
+  std::vector<const cv::Mat*> opposing;
+  for (int n = k + 4 - opposing_span; n <= k + 4 + opposing_span; ++n)
+    opposing.push_back(&ridges[static_cast<size_t>(wrap(n))].ridge);
+  const cv::Mat& own = shadows[static_cast<size_t>(k)].shadow;
+  const cv::Mat& before = shadows[static_cast<size_t>(wrap(k - 1))].shadow;
+  const cv::Mat& after = shadows[static_cast<size_t>(wrap(k + 1))].shadow;
+  for (int row = 0; row < size.height; ++row) {
+    const std::uint8_t* s0 = own.ptr<std::uint8_t>(row);
+    const std::uint8_t* s1 = before.ptr<std::uint8_t>(row);
+    const std::uint8_t* s2 = after.ptr<std::uint8_t>(row);
+    std::uint8_t* out = stops.ptr<std::uint8_t>(row);
+    for (int col = 0; col < size.width; ++col)
+      out[col] = 0;
+    for (const cv::Mat* ridge : opposing) {
+      const std::uint8_t* r = ridge->ptr<std::uint8_t>(row);
+      for (int col = 0; col < size.width; ++col)
+        out[col] |= r[col];
+    }
+    for (int col = 0; col < size.width; ++col) {
+      if ((s0[col] & s1[col] & s2[col]) != 0)
+        out[col] = 0;
+    }
+  }
+  cv::Mat grown;
+  cv::dilate(stops, grown, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
+  grown.setTo(0, valid);
+  return grown;
 }
 
 Events direction_events(int k, const std::vector<LampShadows>& shadows,
                         const std::vector<LampRidges>& ridges, const HorizonParams& params) {
   const LampRidges& own = ridges[static_cast<size_t>(k)];
+  const std::vector<cv::Point> own_pixels = ridge_pixels(own.ridge);
   Events e;
   e.valid = own.ridge.clone();
-  e.point_mm = own.point_mm.clone();
-  e.height_mm = combined_heights(k, ridges, params.combine_radius_px);
-  thicken(e.valid, e.height_mm, e.point_mm);
-
-  // Opposing ridges (lamps on the far side) stop the walk, except inside the
-  // region all three valid lamps left in shadow (there the surface is lower
-  // than the ridges around it).
-  cv::Mat all_three = shadows[static_cast<size_t>(k)].shadow.clone();
-  for (const int n : {k - 1, k + 1})
-    all_three &= shadows[static_cast<size_t>(wrap(n))].shadow;
-  e.opposing = cv::Mat::zeros(own.ridge.size(), CV_8UC1);
-  for (int n = k + 4 - params.opposing_span; n <= k + 4 + params.opposing_span; ++n)
-    e.opposing |= ridges[static_cast<size_t>(wrap(n))].ridge;
-  e.opposing.setTo(0, all_three);
-  e.opposing = thicken(e.opposing);
-  e.opposing.setTo(0, e.valid);
+  e.ridges = combined_ridges(k, ridges, own_pixels, params.combine_radius_px);
+  thicken(e.valid, e.ridges, own_pixels);
+  e.opposing = opposing_ridges(k, shadows, ridges, e.valid, params.opposing_span);
   return e;
 }
-
-struct Ridge {
-  cv::Vec2f point;
-  float height;
-};
 
 // The walk's state along one line, for either rule.
 class LineState {
@@ -204,13 +238,13 @@ cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
       const int offset = first + line;
       for (int i = 0; i < length; ++i) {
         const int major = (along_cols ? step.x : step.y) > 0 ? i : length - 1 - i;
-        const int minor = offset + static_cast<int>(std::lround(slope * i));
+        const int minor = offset + detail::round_half_away(slope * i);
         if (minor < 0 || minor >= across)
           continue;
         const int col = along_cols ? major : minor;
         const int row = along_cols ? minor : major;
         if (e.valid.at<std::uint8_t>(row, col)) {
-          state.meet({e.point_mm.at<cv::Vec2f>(row, col), e.height_mm.at<float>(row, col)});
+          state.meet(e.ridges.at(row * size.width + col));
         } else if (e.opposing.at<std::uint8_t>(row, col)) {
           state.stop();
         }
@@ -231,22 +265,37 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       std::array<float*, kDirections> h{};
-      for (int k = 0; k < kDirections; ++k)
-        h[static_cast<size_t>(k)] = maps[static_cast<size_t>(k)].elevation_deg.ptr<float>(row);
+      std::array<const std::uint8_t*, kDirections> cast_row{}, valid_row{}, shadow_row{};
+      for (size_t k = 0; k < kDirections; ++k) {
+        h[k] = maps[k].elevation_deg.ptr<float>(row);
+        cast_row[k] = shadows[k].cast.ptr<std::uint8_t>(row);
+        valid_row[k] = shadows[k].valid.ptr<std::uint8_t>(row);
+        shadow_row[k] = shadows[k].shadow.ptr<std::uint8_t>(row);
+      }
       for (int col = 0; col < size.width; ++col) {
-        const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
         float highest = 0.0F;
         for (int k = 0; k < kDirections; ++k)
           highest = std::max(highest, h[static_cast<size_t>(k)][col]);
-        // A lit pixel whose every horizon is below its lamp needs nothing.
-        const double highest_sine = std::sin((highest + margin_deg) / kDegrees);
+        // The world position and the highest horizon's sine only where a
+        // lamp's observation has to be checked (most pixels need neither).
+        cv::Point2d p;
+        double highest_sine = 0.0;
+        bool prepared = false;
         for (int k = 0; k < kDirections; ++k) {
-          const LampShadows& s = shadows[static_cast<size_t>(k)];
-          const bool cast = s.cast.at<std::uint8_t>(row, col) != 0;
-          const bool lit =
-              !cast && s.valid.at<std::uint8_t>(row, col) && !s.shadow.at<std::uint8_t>(row, col);
-          if ((!cast && !lit) || (lit && highest == 0.0F))
+          const auto lamp = static_cast<size_t>(k);
+          const bool cast = cast_row[lamp][col] != 0;
+          // Without any horizon only cast shadow can disagree.
+          if (!cast && highest == 0.0F)
             continue;
+          const bool lit = !cast && valid_row[lamp][col] && !shadow_row[lamp][col];
+          if (!cast && !lit)
+            continue;
+          if (!prepared) {
+            p = pixel_to_world(px_to_mm, col, row);
+            // A lit pixel whose every horizon is below its lamp needs nothing.
+            highest_sine = std::sin((highest + margin_deg) / kDegrees);
+            prepared = true;
+          }
           const LampRay ray = lamp_ray(lamps_mm[static_cast<size_t>(k)], static_cast<float>(p.x),
                                        static_cast<float>(p.y));
           if (lit && highest_sine < ray.direction[2])

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "rounding.hpp"
 
 namespace horizon::pipeline {
 namespace {
@@ -15,18 +16,6 @@ constexpr std::uint8_t kOn = 255;
 constexpr double kMarchStep = 0.5;  // pixels; finer than a pixel so corners are not skipped
 
 enum class State : std::uint8_t { unknown, lit, shadow };
-
-// std::lround (round half away from zero) without the library call, which
-// showed in profiles: x - trunc(x) is exact in double for pixel coordinates.
-int round_half_away(double x) {
-  const int t = static_cast<int>(x);
-  const double frac = x - t;
-  if (frac >= 0.5)
-    return t + 1;
-  if (frac <= -0.5)
-    return t - 1;
-  return t;
-}
 
 // Shadow regions that hold cast shadow (an attached-only region casts nothing
 // the walk could use), the lit pixels and the unknown ones, as one map.
@@ -50,8 +39,8 @@ class StateMap {
   }
 
   State at(double col, double row) const {
-    const int c = round_half_away(col);
-    const int r = round_half_away(row);
+    const int c = detail::round_half_away(col);
+    const int r = detail::round_half_away(row);
     if (c < 0 || r < 0 || c >= state_.cols || r >= state_.rows)
       return State::unknown;
     return static_cast<State>(state_.at<std::uint8_t>(r, c));

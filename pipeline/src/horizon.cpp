@@ -232,24 +232,38 @@ cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
   const int extra = static_cast<int>(std::ceil(std::abs(slope) * length));
   const int first = slope > 0 ? -extra : 0;
   const int lines = across + extra;
-  cv::parallel_for_(cv::Range(0, lines), [&](const cv::Range& range) {
-    for (int line = range.start; line < range.end; ++line) {
-      LineState state(rule);
-      const int offset = first + line;
+  // Neighbouring lines are walked in step, a block at a time: along a
+  // column or a diagonal one line alone touches a new cache line at every
+  // pixel, while the block's lines share them. Each line keeps its own state,
+  // so the result is the same as one line after the other.
+  constexpr int kBlock = 32;
+  const bool forward = (along_cols ? step.x : step.y) > 0;
+  const int blocks = (lines + kBlock - 1) / kBlock;
+  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
+    std::vector<LineState> states;
+    for (int block = range.start; block < range.end; ++block) {
+      const int begin = block * kBlock;
+      const int end = std::min(lines, begin + kBlock);
+      states.assign(static_cast<size_t>(end - begin), LineState(rule));
       for (int i = 0; i < length; ++i) {
-        const int major = (along_cols ? step.x : step.y) > 0 ? i : length - 1 - i;
-        const int minor = offset + detail::round_half_away(slope * i);
-        if (minor < 0 || minor >= across)
-          continue;
-        const int col = along_cols ? major : minor;
-        const int row = along_cols ? minor : major;
-        if (e.valid.at<std::uint8_t>(row, col)) {
-          state.meet(e.ridges.at(row * size.width + col));
-        } else if (e.opposing.at<std::uint8_t>(row, col)) {
-          state.stop();
+        const int major = forward ? i : length - 1 - i;
+        const int shift = detail::round_half_away(slope * i);
+        for (int line = begin; line < end; ++line) {
+          const int minor = first + line + shift;
+          if (minor < 0 || minor >= across)
+            continue;
+          const int col = along_cols ? major : minor;
+          const int row = along_cols ? minor : major;
+          LineState& state = states[static_cast<size_t>(line - begin)];
+          if (e.valid.at<std::uint8_t>(row, col)) {
+            state.meet(e.ridges.at(row * size.width + col));
+          } else if (e.opposing.at<std::uint8_t>(row, col)) {
+            state.stop();
+          }
+          if (!state.empty())
+            out.at<float>(row, col) =
+                state.elevation_deg(pixel_to_world(px_to_mm, col, row), world);
         }
-        if (!state.empty())
-          out.at<float>(row, col) = state.elevation_deg(pixel_to_world(px_to_mm, col, row), world);
       }
     }
   });

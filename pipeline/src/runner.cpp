@@ -4,6 +4,7 @@
 #include <chrono>
 #include <utility>
 
+#include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 
 namespace horizon::pipeline {
@@ -169,10 +170,12 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
   // (connected components, histograms).
   clock.run("shadows", 0.6, [&] {
     result.shadows.resize(result.corrected.size());
+    // Every lamp needs each pixel's world position: computed once for all.
+    const cv::Mat world_mm =
+        world_positions(result.geometry.px_to_mm, result.normals.normals.size());
     for_each_lamp(result.corrected.size(), [&](size_t k) {
-      result.shadows[k] =
-          detect_shadows(result.corrected[k], result.normals, result.lamp_positions_mm[k],
-                         result.geometry.px_to_mm, params.shadows);
+      result.shadows[k] = detect_shadows(result.corrected[k], result.normals,
+                                         result.lamp_positions_mm[k], world_mm, params.shadows);
     });
   });
   clock.run("ridges", 0.7, [&] {

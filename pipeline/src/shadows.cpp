@@ -45,17 +45,28 @@ struct FirstPassSums {
   detail::UniformHistogram ratios;
 };
 
-// Per-pixel buffers of one lamp's detection beyond its outputs.
+// What the passes after the first need besides the outputs. n . l is not
+// kept per pixel (a full-size float image, fresh memory for every lamp): the
+// later passes need it only at the few dark or grazing pixels and compute it
+// again there, the same way, so it is the same value.
 struct Work {
   cv::Mat has_ratio;  // CV_8UC1: 255 where the ratio is meaningful
-  cv::Mat cosines;    // CV_32FC1: n . l, only where has_ratio
+  const cv::Mat* world_mm = nullptr;
+  const NormalMaps* maps = nullptr;
+  cv::Vec3d lamp_mm;
+
+  float cosine(int row, int col) const {
+    const cv::Vec2f& world = world_mm->ptr<cv::Vec2f>(row)[col];
+    const LampRay ray = lamp_ray(lamp_mm, world[0], world[1]);
+    return maps->normals.ptr<cv::Vec3f>(row)[col].dot(ray.direction);
+  }
 };
 
 // Fills ratio, attached, valid and the mask of pixels whose ratio is
 // meaningful in one pass, every pixel written (no zeroing pass first), and
 // counts the ratios' histogram for their median.
 void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
-                         const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm,
+                         const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
                          const ShadowParams& params, LampShadows& out, Work& work,
                          FirstPassSums& sums) {
   const cv::Size size = image.value.size();
@@ -63,6 +74,7 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
   parallel_rows(size.height, sums, [&](const cv::Range& rows, FirstPassSums& part) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* value = image.value.ptr<float>(row);
+      const cv::Vec2f* world = world_mm.ptr<cv::Vec2f>(row);
       const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
       const cv::Vec3f* normal = maps.normals.ptr<cv::Vec3f>(row);
       const float* albedo = maps.albedo.ptr<float>(row);
@@ -71,7 +83,6 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
       std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
       std::uint8_t* valid = out.valid.ptr<std::uint8_t>(row);
       std::uint8_t* known = work.has_ratio.ptr<std::uint8_t>(row);
-      float* cosine_out = work.cosines.ptr<float>(row);
       for (int col = 0; col < size.width; ++col) {
         ratio[col] = 0.0F;
         attached[col] = 0;
@@ -83,15 +94,13 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
         part.no_normal += no_normal ? 1 : 0;
         if (!image_ok[col] || !normal_ok[col])
           continue;
-        const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
-        const LampRay ray = lamp_ray(lamp_mm, static_cast<float>(p.x), static_cast<float>(p.y));
+        const LampRay ray = lamp_ray(lamp_mm, world[col][0], world[col][1]);
         const float cosine = normal[col].dot(ray.direction);
         if (cosine <= params.attached_max_cosine) {
           attached[col] = kOn;
           valid[col] = kOn;
           continue;
         }
-        cosine_out[col] = cosine;
         const float predicted = albedo[col] * cosine;
         ratio[col] = std::min(value[col] / predicted, range);
         known[col] = kOn;
@@ -143,11 +152,13 @@ void measure_levels(const Work& work, const FirstPassSums& first, const ShadowPa
   parallel_rows(out.ratio.rows, sums, [&](const cv::Range& rows, AmbientSums& part) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const float* c = work.cosines.ptr<float>(row);
       const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
       for (int col = 0; col < out.ratio.cols; ++col) {
-        if (ok[col] && c[col] >= min_cosine && r[col] < dark)
-          part.values.add(r[col] * c[col]);
+        if (!ok[col] || !(r[col] < dark))
+          continue;
+        const float c = work.cosine(row, col);
+        if (c >= min_cosine)
+          part.values.add(r[col] * c);
       }
     }
   });
@@ -187,7 +198,6 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
   cv::parallel_for_(cv::Range(0, out.ratio.rows), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const float* c = work.cosines.ptr<float>(row);
       const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
       const float* value = image.value.ptr<float>(row);
       const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
@@ -197,12 +207,13 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
       for (int col = 0; col < out.ratio.cols; ++col) {
         bool dark = false;
         if (ok[col]) {
-          double threshold = out.ratio_threshold;
-          if (out.ambient > 0.0) {
-            const double grazing = 0.5 * (out.lit_level + out.ambient / c[col]);
-            threshold = std::max(threshold, std::min(grazing, cap));
+          // Below the image's threshold a pixel is dark whatever its n . l;
+          // at or above the cap it is lit whatever its n . l.
+          dark = r[col] < out.ratio_threshold;
+          if (!dark && out.ambient > 0.0 && r[col] < cap) {
+            const double grazing = 0.5 * (out.lit_level + out.ambient / work.cosine(row, col));
+            dark = r[col] < std::max(out.ratio_threshold, std::min(grazing, cap));
           }
-          dark = r[col] < threshold;
         } else if ((image_ok[col] & ~normal_ok[col]) != 0) {
           dark = value[col] < grey;
         }
@@ -259,7 +270,16 @@ void drop_small_regions(cv::Mat& cast, int min_area) {
 LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
                            const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm,
                            const ShadowParams& params) {
+  return detect_shadows(image, maps, lamp_mm, world_positions(px_to_mm, image.value.size()),
+                        params);
+}
+
+LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
+                           const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
+                           const ShadowParams& params) {
   const cv::Size size = image.value.size();
+  if (world_mm.size() != size || world_mm.type() != CV_32FC2)
+    throw std::invalid_argument("shadow detection needs a CV_32FC2 world position per pixel");
   if (maps.normals.size() != size || maps.albedo.size() != size || maps.valid.size() != size) {
     throw std::invalid_argument("shadow detection needs normal maps the size of the image");
   }
@@ -271,9 +291,11 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
   out.cast.create(size, CV_8UC1);
   Work work;
   work.has_ratio.create(size, CV_8UC1);
-  work.cosines.create(size, CV_32FC1);
+  work.world_mm = &world_mm;
+  work.maps = &maps;
+  work.lamp_mm = lamp_mm;
   FirstPassSums first(params.ratio_range);
-  predict_and_compare(image, maps, lamp_mm, px_to_mm, params, out, work, first);
+  predict_and_compare(image, maps, lamp_mm, world_mm, params, out, work, first);
   measure_levels(work, first, params, out);
   choose_ratio_threshold(work.has_ratio, params, out);
 

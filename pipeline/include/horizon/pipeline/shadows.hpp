@@ -65,4 +65,11 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& normal
                            const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm,
                            const ShadowParams& params = {});
 
+// The same with every pixel's world position given (CV_32FC2, as
+// world_positions(px_to_mm, size) gives it), so the lamps share one map
+// instead of each taking every pixel through the homography.
+LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& normals,
+                           const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
+                           const ShadowParams& params = {});
+
 }  // namespace horizon::pipeline

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "analytic_bench.hpp"
+#include "frame_sizes.hpp"
 #include "horizon/pipeline/integrate.hpp"
 #include "horizon/pipeline/runner.hpp"
 
@@ -17,14 +18,8 @@ namespace {
 
 using namespace horizon::pipeline;
 
-// 4:3 frames of about 2, 12 and 24 megapixels; the field of view stays 160 mm.
-cv::Size frame_size(int64_t megapixels) {
-  if (megapixels == 2)
-    return {1632, 1224};
-  if (megapixels == 12)
-    return {4000, 3000};
-  return {5664, 4248};
-}
+// The field of view stays 160 mm at every size.
+using horizon::bench::frame_size;
 
 const Session& session_at(int64_t megapixels) {
   static std::map<int64_t, std::unique_ptr<Session>> cache;

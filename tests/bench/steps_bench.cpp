@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 
+#include "frame_sizes.hpp"
 #include "horizon/drivers/sim_rig.hpp"
 #include "horizon/pipeline/relight.hpp"
 #include "horizon/pipeline/runner.hpp"
@@ -20,13 +21,7 @@ namespace {
 using namespace horizon;
 using namespace horizon::pipeline;
 
-cv::Size frame_size(int64_t megapixels) {
-  if (megapixels == 2)
-    return {1632, 1224};
-  if (megapixels == 12)
-    return {4000, 3000};
-  return {5664, 4248};
-}
+using horizon::bench::frame_size;
 
 struct Prepared {
   Session session;

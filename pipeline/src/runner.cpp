@@ -167,7 +167,7 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
   });
   // The lamps' shadows and ridges are independent of each other: one lamp per
   // worker keeps both cores busy through the parts of each that are serial
-  // (connected components, histograms).
+  // (region fills, histogram merges).
   clock.run("shadows", 0.6, [&] {
     result.shadows.resize(result.corrected.size());
     // Every lamp needs each pixel's world position: computed once for all.

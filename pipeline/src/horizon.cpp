@@ -7,8 +7,10 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "azimuth_bracket.hpp"
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/io/directions.hpp"
+#include "plane_jacobian.hpp"
 #include "rounding.hpp"
 
 namespace horizon::pipeline {
@@ -202,16 +204,14 @@ class LineState {
   std::vector<Ridge> ridges_;  // farthest first
 };
 
-// Pixel step along the world direction of `azimuth` (its larger component 1).
+// Pixel step along the world direction of `azimuth` (its larger component 1),
+// through the homography's Jacobian at the image centre.
 cv::Point2d pixel_step(const cv::Matx33d& px_to_mm, cv::Size size, double azimuth_deg) {
-  const cv::Matx33d mm_to_px = px_to_mm.inv();
-  const cv::Point2d centre = pixel_to_world(px_to_mm, size.width / 2.0, size.height / 2.0);
   const double a = azimuth_deg / kDegrees;
-  const cv::Point2d ahead =
-      pixel_to_world(mm_to_px, centre.x + std::sin(a), centre.y + std::cos(a));
-  const cv::Point2d v(ahead.x - size.width / 2.0, ahead.y - size.height / 2.0);
-  const double major = std::max(std::abs(v.x), std::abs(v.y));
-  return v * (1.0 / major);
+  const cv::Vec2d v =
+      detail::centre_jacobian(px_to_mm, size).inv() * cv::Vec2d(std::sin(a), std::cos(a));
+  const double major = std::max(std::abs(v[0]), std::abs(v[1]));
+  return {v[0] / major, v[1] / major};
 }
 
 // One horizon map by sweeps: every line parallel to the direction is walked
@@ -314,16 +314,13 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
                                        static_cast<float>(p.y));
           if (lit && highest_sine < ray.direction[2])
             continue;
-          double azimuth = std::atan2(ray.direction[0], ray.direction[1]) * kDegrees;
-          if (azimuth < 0.0)
-            azimuth += 360.0;
           const double elevation = std::asin(ray.direction[2]) * kDegrees;
-          const int a = static_cast<int>(std::floor(azimuth / 45.0)) % kDirections;
-          const int b = wrap(a + 1);
-          const double wb = azimuth / 45.0 - std::floor(azimuth / 45.0);
+          const detail::AzimuthBracket bracket =
+              detail::azimuth_bracket(std::atan2(ray.direction[0], ray.direction[1]) * kDegrees);
+          const double wb = bracket.weight;
           const double wa = 1.0 - wb;
-          float& ha = h[static_cast<size_t>(a)][col];
-          float& hb = h[static_cast<size_t>(b)][col];
+          float& ha = h[static_cast<size_t>(bracket.lower)][col];
+          float& hb = h[static_cast<size_t>(bracket.upper)][col];
           const double seen = wa * ha + wb * hb;
           // The smallest change of the two maps (least squares) that makes
           // their interpolation agree with the lamp's observation.

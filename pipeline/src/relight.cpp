@@ -6,29 +6,26 @@
 #include <stdexcept>
 #include <string>
 
+#include "azimuth_bracket.hpp"
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 
 namespace horizon::pipeline {
 namespace {
 
-constexpr double kStepDeg = 45.0;  // between neighbouring standard azimuths
+using detail::kStandardStepDeg;
+using detail::wrap_azimuth;
 constexpr double kDegPerRad = 180.0 / CV_PI;
 
 // The eight horizon maps indexed as kStandardDirections (N, NE, ... NW),
 // found by their azimuth so the order of maps.directions does not matter.
 using StandardHorizons = std::array<const cv::Mat*, kStandardDirections.size()>;
 
-double wrap_azimuth(double azimuth_deg) {
-  const double wrapped = std::fmod(azimuth_deg, 360.0);
-  return wrapped < 0.0 ? wrapped + 360.0 : wrapped;
-}
-
 // Index into kStandardDirections of a standard azimuth, or -1.
 int standard_index(double azimuth_deg) {
   const double a = wrap_azimuth(azimuth_deg);
-  const double k = std::round(a / kStepDeg);
-  if (std::abs(a - k * kStepDeg) > 1e-6) {
+  const double k = std::round(a / kStandardStepDeg);
+  if (std::abs(a - k * kStandardStepDeg) > 1e-6) {
     return -1;
   }
   return static_cast<int>(k) % static_cast<int>(kStandardDirections.size());
@@ -71,11 +68,8 @@ struct Bracket {
 };
 
 Bracket bracket(double azimuth_deg) {
-  const double s = wrap_azimuth(azimuth_deg) / kStepDeg;
-  const double below = std::floor(s);
-  const int n = static_cast<int>(kStandardDirections.size());
-  const int lower = static_cast<int>(below) % n;
-  return {lower, (lower + 1) % n, static_cast<float>(s - below)};
+  const detail::AzimuthBracket b = detail::azimuth_bracket(azimuth_deg);
+  return {b.lower, b.upper, static_cast<float>(b.weight)};
 }
 
 // The same for a bearing in [-180, 180] degrees, as atan2 gives it, without

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "plane_jacobian.hpp"
 #include "rounding.hpp"
 
 namespace horizon::pipeline {
@@ -29,13 +30,22 @@ class StateMap {
         const std::uint8_t* shadow = shadows.shadow.ptr<std::uint8_t>(row);
         auto* out = state_.ptr<std::uint8_t>(row);
         for (int col = 0; col < state_.cols; ++col) {
-          // Shadow pixels are lit until a cast pixel's region reaches them.
-          out[col] =
-              static_cast<std::uint8_t>(shadow[col] || valid[col] ? State::lit : State::unknown);
+          out[col] = shadow[col] ? kPending : code(valid[col] ? State::lit : State::unknown);
         }
       }
     });
     mark_cast_regions(shadows);
+    // Shadow no cast region reached belongs to an attached-only region: lit
+    // for the walk.
+    cv::parallel_for_(cv::Range(0, state_.rows), [&](const cv::Range& rows) {
+      for (int row = rows.start; row < rows.end; ++row) {
+        auto* out = state_.ptr<std::uint8_t>(row);
+        for (int col = 0; col < state_.cols; ++col) {
+          if (out[col] == kPending)
+            out[col] = code(State::lit);
+        }
+      }
+    });
   }
 
   State at(double col, double row) const {
@@ -46,47 +56,29 @@ class StateMap {
     return static_cast<State>(state_.at<std::uint8_t>(r, c));
   }
   bool region(int col, int row) const {
-    return state_.at<std::uint8_t>(row, col) == static_cast<std::uint8_t>(State::shadow);
+    return state_.at<std::uint8_t>(row, col) == code(State::shadow);
   }
   const std::uint8_t* row_states(int row) const { return state_.ptr<std::uint8_t>(row); }
   cv::Size size() const { return state_.size(); }
 
  private:
-  // The 8-connected shadow regions holding a cast pixel, by flood fill from
-  // the cast pixels: the same regions as connected components give, at a
-  // cost in shadow pixels rather than image pixels.
+  // While the map is built: a shadow pixel no cast region has reached yet.
+  static constexpr std::uint8_t kPending = 3;
+
+  static constexpr std::uint8_t code(State s) { return static_cast<std::uint8_t>(s); }
+
+  // The 8-connected shadow regions holding a cast pixel, by cv::floodFill
+  // from the cast pixels: the same regions as connected components give, at
+  // a cost in shadow pixels rather than image pixels.
   void mark_cast_regions(const LampShadows& shadows) {
-    const auto shadow_code = static_cast<std::uint8_t>(State::shadow);
-    std::vector<cv::Point> stack;
+    constexpr int kEightConnected = 8;
     for (int row = 0; row < state_.rows; ++row) {
       const std::uint8_t* cast = shadows.cast.ptr<std::uint8_t>(row);
       const std::uint8_t* state = state_.ptr<std::uint8_t>(row);
       for (int col = 0; col < state_.cols; ++col) {
-        if (!cast[col] || state[col] == shadow_code)
-          continue;
-        state_.at<std::uint8_t>(row, col) = shadow_code;
-        stack.emplace_back(col, row);
-        fill(shadows.shadow, stack);
-      }
-    }
-  }
-
-  void fill(const cv::Mat& shadow, std::vector<cv::Point>& stack) {
-    const auto shadow_code = static_cast<std::uint8_t>(State::shadow);
-    while (!stack.empty()) {
-      const cv::Point p = stack.back();
-      stack.pop_back();
-      for (int dr = -1; dr <= 1; ++dr) {
-        const int r = p.y + dr;
-        if (r < 0 || r >= state_.rows)
-          continue;
-        const std::uint8_t* in = shadow.ptr<std::uint8_t>(r);
-        std::uint8_t* state = state_.ptr<std::uint8_t>(r);
-        for (int c = std::max(0, p.x - 1); c <= std::min(state_.cols - 1, p.x + 1); ++c) {
-          if (in[c] && state[c] != shadow_code) {
-            state[c] = shadow_code;
-            stack.emplace_back(c, r);
-          }
+        if (cast[col] && state[col] == kPending) {
+          cv::floodFill(state_, {col, row}, cv::Scalar(code(State::shadow)), nullptr, cv::Scalar(),
+                        cv::Scalar(), kEightConnected);
         }
       }
     }
@@ -117,18 +109,14 @@ cv::Point2d rotate(cv::Point2d v, double radians) {
 }
 
 // Pixel-space unit vector toward the lamp at a pixel: the world direction to
-// the lamp's foot point, mapped through the homography locally.
-cv::Point2d toward_lamp_px(const cv::Matx33d& px_to_mm, const cv::Matx33d& mm_to_px,
-                           const cv::Vec3d& lamp_mm, int col, int row) {
+// the lamp's foot point through the homography's Jacobian there.
+cv::Point2d toward_lamp_px(const cv::Matx33d& px_to_mm, const cv::Vec3d& lamp_mm, int col,
+                           int row) {
   const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
-  const cv::Point2d foot(lamp_mm[0], lamp_mm[1]);
-  const cv::Point2d dir = foot - p;
-  const double len = std::hypot(dir.x, dir.y);
-  const cv::Point2d ahead = p + dir * (1.0 / std::max(len, 1e-9));  // 1 mm toward the lamp
-  const cv::Point2d a = pixel_to_world(mm_to_px, ahead.x, ahead.y);
-  const cv::Point2d v(a.x - col, a.y - row);
-  const double n = std::hypot(v.x, v.y);
-  return v * (1.0 / std::max(n, 1e-12));
+  const cv::Vec2d v = detail::plane_jacobian(px_to_mm, col, row).inv() *
+                      cv::Vec2d(lamp_mm[0] - p.x, lamp_mm[1] - p.y);
+  const double n = std::max(std::hypot(v[0], v[1]), 1e-12);
+  return {v[0] / n, v[1] / n};
 }
 
 struct Candidate {
@@ -139,12 +127,12 @@ struct Candidate {
 };
 
 // The two-steps, far-end and aperture tests and the height for one pixel.
-Candidate test_pixel(const StateMap& map, const cv::Matx33d& px_to_mm, const cv::Matx33d& mm_to_px,
-                     const cv::Vec3d& lamp_mm, const RidgeParams& params, int col, int row) {
+Candidate test_pixel(const StateMap& map, const cv::Matx33d& px_to_mm, const cv::Vec3d& lamp_mm,
+                     const RidgeParams& params, int col, int row) {
   Candidate c;
   if (!map.region(col, row))
     return c;
-  const cv::Point2d u = toward_lamp_px(px_to_mm, mm_to_px, lamp_mm, col, row);
+  const cv::Point2d u = toward_lamp_px(px_to_mm, lamp_mm, col, row);
   const cv::Point2d p(col, row);
   if (map.at(p.x + u.x, p.y + u.y) != State::lit)
     return c;
@@ -331,7 +319,6 @@ LampRidges find_ridges(const LampShadows& shadows, const cv::Vec3d& lamp_mm,
                        const cv::Matx33d& px_to_mm, const RidgeParams& params) {
   const StateMap map(shadows);
   const cv::Size size = map.size();
-  const cv::Matx33d mm_to_px = px_to_mm.inv();
   LampRidges out;
   out.ridge = cv::Mat::zeros(size, CV_8UC1);
   out.height_mm = cv::Mat::zeros(size, CV_32FC1);
@@ -345,7 +332,7 @@ LampRidges find_ridges(const LampShadows& shadows, const cv::Vec3d& lamp_mm,
         // Only pixels of cast regions can be ridge candidates.
         if (state[col] != static_cast<std::uint8_t>(State::shadow))
           continue;
-        const Candidate c = test_pixel(map, px_to_mm, mm_to_px, lamp_mm, params, col, row);
+        const Candidate c = test_pixel(map, px_to_mm, lamp_mm, params, col, row);
         if (!c.boundary)
           continue;
         ++found.candidates;

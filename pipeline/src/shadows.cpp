@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <mutex>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -223,44 +224,21 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
   });
 }
 
-// The 8-connected region of candidate (1) pixels from `seed`, marked 2 as it
-// is visited; returns its pixels.
-void collect_region(cv::Mat& mask, cv::Point seed, std::vector<cv::Point>& region,
-                    std::vector<cv::Point>& stack) {
-  region.clear();
-  mask.at<std::uint8_t>(seed) = 2;
-  stack.push_back(seed);
-  while (!stack.empty()) {
-    const cv::Point p = stack.back();
-    stack.pop_back();
-    region.push_back(p);
-    for (int r = std::max(0, p.y - 1); r <= std::min(mask.rows - 1, p.y + 1); ++r) {
-      std::uint8_t* m = mask.ptr<std::uint8_t>(r);
-      for (int c = std::max(0, p.x - 1); c <= std::min(mask.cols - 1, p.x + 1); ++c) {
-        if (m[c] == 1) {
-          m[c] = 2;
-          stack.emplace_back(c, r);
-        }
-      }
-    }
-  }
-}
-
 // Cast shadow without the 8-connected regions smaller than `min_area`: the
-// candidates (1) become 255 or 0 by region. Flood fill instead of connected
-// components: cast shadow is a small part of the image, and no label image
-// is needed.
+// candidates (1) become 255 or 0 by region. Each region is filled twice by
+// cv::floodFill, once to count it (as 2) and once with its verdict; cast
+// shadow is a small part of the image, so no label image is needed.
 void drop_small_regions(cv::Mat& cast, int min_area) {
-  std::vector<cv::Point> region, stack;
+  constexpr int kEightConnected = 8;
   for (int row = 0; row < cast.rows; ++row) {
     const std::uint8_t* m = cast.ptr<std::uint8_t>(row);
     for (int col = 0; col < cast.cols; ++col) {
       if (m[col] != 1)
         continue;
-      collect_region(cast, {col, row}, region, stack);
-      const std::uint8_t keep = static_cast<int>(region.size()) >= min_area ? kOn : 0;
-      for (const cv::Point& p : region)
-        cast.at<std::uint8_t>(p) = keep;
+      const int area = cv::floodFill(cast, {col, row}, cv::Scalar(2), nullptr, cv::Scalar(),
+                                     cv::Scalar(), kEightConnected);
+      cv::floodFill(cast, {col, row}, cv::Scalar(area >= min_area ? kOn : 0), nullptr, cv::Scalar(),
+                    cv::Scalar(), kEightConnected);
     }
   }
 }

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/tools/evaluation.hpp"
+#include "output_path.hpp"
 #include "progress.hpp"
 #include "sim_options.hpp"
 
@@ -24,16 +25,8 @@ struct EvalOptions {
 };
 
 int run_eval(EvalOptions options) {
-  if (fs::exists(options.report) && !options.force) {
-    std::cerr << "horizon eval: " << options.report.string()
-              << " already exists; choose another --report or pass --force to replace it\n";
+  if (!may_write_output("eval", options.report, "--report", options.force))
     return kExitFailure;
-  }
-  const fs::path folder = fs::absolute(options.report).parent_path();
-  if (!fs::is_directory(folder)) {
-    std::cerr << "horizon eval: no folder " << folder.string() << " for the report\n";
-    return kExitFailure;
-  }
   if (options.rig.noise.empty()) {
     options.rig.noise = "realistic";
   }

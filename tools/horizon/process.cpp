@@ -21,6 +21,7 @@
 #include "horizon/pipeline/io/session.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 #include "horizon/pipeline/runner.hpp"
+#include "output_path.hpp"
 #include "progress.hpp"
 
 namespace horizon::cli {
@@ -80,11 +81,8 @@ void print_timings(const pipeline::PipelineResult& result) {
 }
 
 int run_process(const ProcessOptions& options) {
-  if (fs::exists(options.out) && !options.force) {
-    std::cerr << "horizon process: " << options.out.string()
-              << " already exists; choose another --out or pass --force to replace it\n";
+  if (!may_write_output("process", options.out, "--out", options.force))
     return kExitFailure;
-  }
   pipeline::Session session;
   try {
     session = pipeline::read_session(options.session);

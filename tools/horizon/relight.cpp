@@ -22,6 +22,7 @@
 #include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/format_error.hpp"
 #include "horizon/pipeline/io/maps.hpp"
+#include "output_path.hpp"
 
 namespace horizon::cli {
 namespace {
@@ -128,17 +129,8 @@ std::vector<unsigned char> encode(const pipeline::RelitImage& image, bool mask) 
 }
 
 int run_relight(const RelightOptions& options) {
-  if (fs::exists(options.out) && !options.force) {
-    std::cerr << "horizon relight: " << options.out.string()
-              << " already exists; choose another --out or pass --force to replace it\n";
+  if (!may_write_output("relight", options.out, "--out", options.force))
     return kExitFailure;
-  }
-  const fs::path folder = fs::absolute(options.out).parent_path();
-  if (!fs::is_directory(folder)) {
-    std::cerr << "horizon relight: " << options.out.string() << ": the folder " << folder.string()
-              << " does not exist\n";
-    return kExitFailure;
-  }
   pipeline::Maps maps;
   try {
     maps = pipeline::read_maps(options.maps);

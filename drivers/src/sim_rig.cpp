@@ -38,7 +38,9 @@ std::vector<sim::SimLamp> lamps_of(const config::RigConfig& rig) {
   return lamps;
 }
 
-sim::SimRelayParams relays_of(const config::RigConfig& rig) {
+}  // namespace
+
+sim::SimRelayParams sim_relay_params(const config::RigConfig& rig) {
   sim::SimRelayParams relays;
   relays.channels = config::relay_channel_count(rig.relays);
   relays.lamp_of_channel.assign(static_cast<std::size_t>(relays.channels), -1);
@@ -53,8 +55,6 @@ sim::SimRelayParams relays_of(const config::RigConfig& rig) {
   }
   return relays;
 }
-
-}  // namespace
 
 SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& overrides) {
   const auto* block = std::get_if<config::SimCamera>(&rig.camera.params);
@@ -73,7 +73,7 @@ SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& 
   out.camera.sensor = sensor_of(rig.camera, *block, realistic);
   out.camera.seed = overrides.seed.value_or(block->seed);
   out.camera.latency = std::chrono::milliseconds(static_cast<long long>(block->latency_ms));
-  out.relays = relays_of(rig);
+  out.relays = sim_relay_params(rig);
   out.exposure = {rig.camera.exposure_us, rig.camera.gain};
   return out;
 }

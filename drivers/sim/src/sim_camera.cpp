@@ -48,7 +48,7 @@ void SimCamera::configure(const drivers::CameraSettings& settings) {
     throw std::invalid_argument("exposure and gain must be positive");
   }
   const std::lock_guard lock(mutex_);
-  settings_ = {settings.exposure_us, settings.gain, camera.width, camera.height};
+  settings_ = {settings.exposure_us, settings.gain, camera.width, camera.height, "Y16 "};
 }
 
 drivers::CameraSettings SimCamera::settings() const {

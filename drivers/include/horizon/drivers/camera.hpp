@@ -12,6 +12,7 @@ struct CameraSettings {
   double gain = 1.0;
   int width = 0;  // 0: the backend's default
   int height = 0;
+  std::string pixel_format;  // FourCC such as "YUYV", "GREY", "Y16 "; empty: the backend's choice
 };
 
 struct FrameMetadata {
@@ -29,7 +30,10 @@ struct Frame {
   FrameMetadata metadata;
 };
 
-// Implementations throw HardwareFault when the device fails.
+// Implementations throw HardwareFault when the device fails. capture() returns
+// the next frame the device delivers, stamped with the start of its exposure;
+// dropping frames that show an old lamp state and averaging are done above it
+// (frame_grabber.hpp), the same for every backend.
 class Camera {
  public:
   virtual ~Camera() = default;

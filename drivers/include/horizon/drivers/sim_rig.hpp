@@ -42,6 +42,10 @@ struct SimRig {
 // direct light (no stray light, no interreflection).
 SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& overrides = {});
 
+// The sim relay bank of a rig: its channels, the lamp each one switches and
+// the state file standing in for the hardware.
+sim::SimRelayParams sim_relay_params(const config::RigConfig& rig);
+
 // The sim backends of a rig, wired together: the relays light the bench's lamps,
 // the camera looks at the bench, the test (or the operator prompts) place targets.
 struct SimBackends {

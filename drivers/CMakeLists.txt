@@ -13,7 +13,10 @@ file(GLOB_RECURSE HORIZON_DRIVERS_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(horizon_drivers ${HORIZON_DRIVERS_SOURCES})
 target_link_libraries(horizon_drivers
   PUBLIC horizon_driver_api horizon_config
-  PRIVATE spdlog::spdlog Threads::Threads horizon_warnings)
+  PRIVATE spdlog::spdlog Threads::Threads horizon_warnings
+          PkgConfig::GPIOD PkgConfig::LIBUSB PkgConfig::LIBCAMERA opencv_imgcodecs)
+# The GPIO backend compiles against the libgpiod API of the installed major version.
+target_compile_definitions(horizon_drivers PRIVATE HORIZON_GPIOD_MAJOR=${HORIZON_GPIOD_MAJOR})
 if(TARGET horizon_sim)
   target_link_libraries(horizon_drivers PUBLIC horizon_sim)
 endif()

@@ -101,10 +101,8 @@ CameraSettings camera_settings_of(const config::CameraConfig& camera) {
   } else if (const auto* lc = std::get_if<config::LibcameraCamera>(&camera.params)) {
     settings.width = lc->width;
     settings.height = lc->height;
-  } else if (const auto* sim = std::get_if<config::SimCamera>(&camera.params)) {
-    settings.width = sim->width;
-    settings.height = sim->height;
   }
+  // The sim camera's size is its bench's (the sim block, or a command line's override).
   return settings;
 }
 

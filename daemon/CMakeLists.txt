@@ -1,1 +1,2 @@
-# horizond (the acquisition daemon) is built here once the sequencer lands (issue 7).
+# The acquisition daemon's libraries and horizond itself (issue 7).
+add_subdirectory(core)

@@ -8,6 +8,7 @@
 
 #include "horizon/pipeline/geometry.hpp"
 #include "plane_jacobian.hpp"
+#include "regions.hpp"
 #include "rounding.hpp"
 
 namespace horizon::pipeline {
@@ -22,27 +23,29 @@ enum class State : std::uint8_t { unknown, lit, shadow };
 // the walk could use), the lit pixels and the unknown ones, as one map.
 class StateMap {
  public:
+  // Shadow regions are the 8-connected components of the shadow mask; one
+  // without cast pixels is attached-only and lit for the walk.
   explicit StateMap(const LampShadows& shadows) {
+    const detail::Regions regions = detail::label_regions(shadows.shadow);
+    std::vector<std::uint8_t> casts(regions.area.size(), 0);
+    for (int row = 0; row < shadows.cast.rows; ++row) {
+      const std::uint8_t* cast = shadows.cast.ptr<std::uint8_t>(row);
+      const int* label = regions.labels.ptr<int>(row);
+      for (int col = 0; col < shadows.cast.cols; ++col) {
+        if (cast[col])
+          casts[static_cast<std::size_t>(label[col])] = 1;
+      }
+    }
     state_.create(shadows.shadow.size(), CV_8UC1);
     cv::parallel_for_(cv::Range(0, state_.rows), [&](const cv::Range& rows) {
       for (int row = rows.start; row < rows.end; ++row) {
         const std::uint8_t* valid = shadows.valid.ptr<std::uint8_t>(row);
-        const std::uint8_t* shadow = shadows.shadow.ptr<std::uint8_t>(row);
+        const int* label = regions.labels.ptr<int>(row);
         auto* out = state_.ptr<std::uint8_t>(row);
         for (int col = 0; col < state_.cols; ++col) {
-          out[col] = shadow[col] ? kPending : code(valid[col] ? State::lit : State::unknown);
-        }
-      }
-    });
-    mark_cast_regions(shadows);
-    // Shadow no cast region reached belongs to an attached-only region: lit
-    // for the walk.
-    cv::parallel_for_(cv::Range(0, state_.rows), [&](const cv::Range& rows) {
-      for (int row = rows.start; row < rows.end; ++row) {
-        auto* out = state_.ptr<std::uint8_t>(row);
-        for (int col = 0; col < state_.cols; ++col) {
-          if (out[col] == kPending)
-            out[col] = code(State::lit);
+          const auto l = static_cast<std::size_t>(label[col]);
+          out[col] = l != 0 && casts[l] ? code(State::shadow)
+                                        : code(l != 0 || valid[col] ? State::lit : State::unknown);
         }
       }
     });
@@ -62,27 +65,7 @@ class StateMap {
   cv::Size size() const { return state_.size(); }
 
  private:
-  // While the map is built: a shadow pixel no cast region has reached yet.
-  static constexpr std::uint8_t kPending = 3;
-
   static constexpr std::uint8_t code(State s) { return static_cast<std::uint8_t>(s); }
-
-  // The 8-connected shadow regions holding a cast pixel, by cv::floodFill
-  // from the cast pixels: the same regions as connected components give, at
-  // a cost in shadow pixels rather than image pixels.
-  void mark_cast_regions(const LampShadows& shadows) {
-    constexpr int kEightConnected = 8;
-    for (int row = 0; row < state_.rows; ++row) {
-      const std::uint8_t* cast = shadows.cast.ptr<std::uint8_t>(row);
-      const std::uint8_t* state = state_.ptr<std::uint8_t>(row);
-      for (int col = 0; col < state_.cols; ++col) {
-        if (cast[col] && state[col] == kPending) {
-          cv::floodFill(state_, {col, row}, cv::Scalar(code(State::shadow)), nullptr, cv::Scalar(),
-                        cv::Scalar(), kEightConnected);
-        }
-      }
-    }
-  }
 
   cv::Mat state_;
 };

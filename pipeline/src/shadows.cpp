@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "regions.hpp"
 #include "uniform_histogram.hpp"
 
 namespace horizon::pipeline {
@@ -225,22 +226,14 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
 }
 
 // Cast shadow without the 8-connected regions smaller than `min_area`: the
-// candidates (1) become 255 or 0 by region. Each region is filled twice by
-// cv::floodFill, once to count it (as 2) and once with its verdict; cast
-// shadow is a small part of the image, so no label image is needed.
+// candidates (1) become 255 or 0 by region.
 void drop_small_regions(cv::Mat& cast, int min_area) {
-  constexpr int kEightConnected = 8;
-  for (int row = 0; row < cast.rows; ++row) {
-    const std::uint8_t* m = cast.ptr<std::uint8_t>(row);
-    for (int col = 0; col < cast.cols; ++col) {
-      if (m[col] != 1)
-        continue;
-      const int area = cv::floodFill(cast, {col, row}, cv::Scalar(2), nullptr, cv::Scalar(),
-                                     cv::Scalar(), kEightConnected);
-      cv::floodFill(cast, {col, row}, cv::Scalar(area >= min_area ? kOn : 0), nullptr, cv::Scalar(),
-                    cv::Scalar(), kEightConnected);
-    }
+  const detail::Regions regions = detail::label_regions(cast);
+  std::vector<std::uint8_t> value(regions.area.size(), 0);
+  for (std::size_t label = 1; label < value.size(); ++label) {
+    value[label] = regions.area[label] >= min_area ? kOn : 0;
   }
+  detail::paint_regions(regions, value, cast);
 }
 
 }  // namespace

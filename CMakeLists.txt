@@ -26,6 +26,8 @@ add_subdirectory(pipeline)
 add_subdirectory(drivers)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+# How systemd runs horizond: unit, sysusers.d, tmpfiles.d, udev rules (docs/systemd.md).
+add_subdirectory(systemd)
 
 include(CTest)
 if(BUILD_TESTING)

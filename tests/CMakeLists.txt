@@ -64,4 +64,23 @@ foreach(script ${HORIZON_CLI_TESTS})
            COMMAND bash ${script} $<TARGET_FILE:horizon> ${PROJECT_SOURCE_DIR})
 endforeach()
 
+# systemd/: the unit, its user, groups, directories and udev rules (docs/systemd.md).
+# Exit 77 means a tool they need (systemd-analyze, root for tmpfiles) is absent.
+set(HORIZON_BUILT_HORIZOND "")
+if(TARGET horizond)
+  set(HORIZON_BUILT_HORIZOND $<TARGET_FILE:horizond>)
+endif()
+set(systemd_tests ${CMAKE_CURRENT_SOURCE_DIR}/systemd)
+add_test(NAME systemd_unit_verify
+         COMMAND bash ${systemd_tests}/unit_verify.sh ${PROJECT_SOURCE_DIR} ${HORIZON_BUILT_HORIZOND})
+add_test(NAME systemd_unit_security COMMAND bash ${systemd_tests}/unit_security.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME systemd_unit_contract COMMAND bash ${systemd_tests}/unit_contract.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME systemd_sysusers_tmpfiles
+         COMMAND bash ${systemd_tests}/sysusers_tmpfiles.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME systemd_udev_rules COMMAND bash ${systemd_tests}/udev_rules.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME systemd_install COMMAND bash ${systemd_tests}/install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties(systemd_unit_verify systemd_unit_security systemd_unit_contract
+                     systemd_sysusers_tmpfiles systemd_udev_rules systemd_install
+                     PROPERTIES LABELS systemd SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 add_subdirectory(bench)

@@ -32,7 +32,8 @@ check_accounts() {
   local user uid group
   user=$(grep -E '^horizond:' "$1/etc/passwd") || fail "systemd-sysusers did not create the user horizond"
   IFS=: read -r _ _ uid _ _ home shell <<<"$user"
-  [ "$uid" -gt 0 ] && [ "$uid" -lt 1000 ] || fail "horizond must be a system user (UID 1-999), got $uid"
+  { [ "$uid" -gt 0 ] && [ "$uid" -lt 1000 ]; } ||
+    fail "horizond must be a system user (UID 1-999), got $uid"
   [ "$home" = /var/lib/horizond ] || fail "horizond's home must be its state directory, got $home"
   [ "$shell" = /usr/sbin/nologin ] || fail "horizond must have no login shell, got $shell"
   group_line "$1" horizond >/dev/null

@@ -18,7 +18,7 @@ needs_attr='ATTR|ATTRS|ENV|SYSCTL|CONST|SECLABEL'
 
 # Prints one complaint a line for the rules file $1; prints nothing when it is sound.
 complaints() {
-  local number=0 line rule token key attr op value matches assigns
+  local number=0 line rule key attr op value matches assigns
   while IFS= read -r line || [ -n "$line" ]; do
     number=$((number + 1))
     [[ "$line" =~ ^[[:space:]]*(#|$) ]] && continue

@@ -90,7 +90,8 @@ grep -qE '^g\s+gpio\s+-' <<<"$sysusers" || fail "sysusers.d must create the gpio
 echo "sysusers.d creates the user and every group the unit names"
 
 # Every group the udev rules hand a device to is one horizond has.
-for group in $(grep -oE 'GROUP="[^"]*"' <<<"$rules" | sed -E 's/GROUP="(.*)"/\1/' | sort -u); do
+udev_groups=$(grep -oE 'GROUP="[^"]*"' <<<"$rules" | sed -E 's/GROUP="(.*)"/\1/' | sort -u)
+for group in $udev_groups; do
   grep -qw "$group" <<<"$supplementary_groups" ||
     fail "the udev rules give devices to the group $group, which horizond.service does not have"
 done

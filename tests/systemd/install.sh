@@ -6,6 +6,7 @@
 # the docs, and nothing is written to /etc (rig.json is the site's own file).
 #   install.sh CMAKE_COMMAND BUILD_DIR
 set -euo pipefail
+# shellcheck source=lib.sh source-path=SCRIPTDIR
 source "$(dirname "$0")/lib.sh"
 cmake=${1:?usage: install.sh CMAKE_COMMAND BUILD_DIR}
 build=${2:?usage: install.sh CMAKE_COMMAND BUILD_DIR}

@@ -6,6 +6,7 @@
 # and repaired, as root:horizond 0750.
 #   sysusers_tmpfiles.sh SOURCE_DIR
 set -euo pipefail
+# shellcheck source=lib.sh source-path=SCRIPTDIR
 source "$(dirname "$0")/lib.sh"
 root=${1:?usage: sysusers_tmpfiles.sh SOURCE_DIR}
 need_tool systemd-sysusers systemd

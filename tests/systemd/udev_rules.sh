@@ -7,6 +7,7 @@
 # show the check rejects what udev would.
 #   udev_rules.sh SOURCE_DIR
 set -euo pipefail
+# shellcheck source=lib.sh source-path=SCRIPTDIR
 source "$(dirname "$0")/lib.sh"
 root=${1:?usage: udev_rules.sh SOURCE_DIR}
 rules_file="$root/systemd/udev/60-horizond.rules"
@@ -61,7 +62,8 @@ complaints() {
 }
 
 if command -v udevadm >/dev/null && udevadm --help 2>&1 | grep -qw verify; then
-  udevadm verify "$rules_file"
+  # Group names are not resolved: the gpio group exists only once sysusers.d ran.
+  udevadm verify --resolve-names=never "$rules_file"
   echo "udevadm verify: $(basename "$rules_file") is clean"
 else
   echo "NOTE: this udevadm has no verify command (or udev is not installed): checking the grammar here"

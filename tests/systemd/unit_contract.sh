@@ -4,6 +4,7 @@
 # udev rules and the example rig configs agree with each other.
 #   unit_contract.sh SOURCE_DIR
 set -euo pipefail
+# shellcheck source=lib.sh source-path=SCRIPTDIR
 source "$(dirname "$0")/lib.sh"
 root=${1:?usage: unit_contract.sh SOURCE_DIR}
 unit=$(settings "$root/systemd/horizond.service.in")

@@ -6,6 +6,7 @@
 # then update both numbers and docs/systemd.md together.
 #   unit_security.sh SOURCE_DIR
 set -euo pipefail
+# shellcheck source=lib.sh source-path=SCRIPTDIR
 source "$(dirname "$0")/lib.sh"
 root=${1:?usage: unit_security.sh SOURCE_DIR}
 need_tool systemd-analyze systemd

@@ -6,6 +6,7 @@
 # check does see such a line.
 #   unit_verify.sh SOURCE_DIR [BUILT_HORIZOND]
 set -euo pipefail
+# shellcheck source=lib.sh source-path=SCRIPTDIR
 source "$(dirname "$0")/lib.sh"
 root=${1:?usage: unit_verify.sh SOURCE_DIR [BUILT_HORIZOND]}
 horizond=${2:-}

@@ -179,18 +179,18 @@ TEST(SimCamera, ExposureAndGainScaleTheSignalAndAreReported) {
   bench->set_lamp(2, true);
   SimCamera camera(bench, fast_camera());
   camera.open();
-  camera.configure({10000.0, 1.0, 0, 0});
+  camera.configure({10000.0, 1.0, 0, 0, ""});
   const drivers::Frame one = camera.capture(1s);
-  camera.configure({20000.0, 1.0, 0, 0});
+  camera.configure({20000.0, 1.0, 0, 0, ""});
   const drivers::Frame two = camera.capture(1s);
   EXPECT_NEAR(mean_of(two) / mean_of(one), 2.0, 1e-3);
-  camera.configure({10000.0, 2.0, 0, 0});
+  camera.configure({10000.0, 2.0, 0, 0, ""});
   EXPECT_NEAR(mean_of(camera.capture(1s)) / mean_of(one), 2.0, 1e-3);
   EXPECT_EQ(two.metadata.exposure_us, 20000.0);
   EXPECT_EQ(two.metadata.sequence, one.metadata.sequence + 1);
   EXPECT_EQ(one.image.type(), CV_16UC1);
   EXPECT_EQ(one.image.cols, 320);
-  EXPECT_THROW(camera.configure({10000.0, 1.0, 640, 480}), HardwareFault);
+  EXPECT_THROW(camera.configure({10000.0, 1.0, 640, 480, ""}), HardwareFault);
 }
 
 TEST(SimCamera, TakesExposurePlusLatency) {
@@ -200,7 +200,7 @@ TEST(SimCamera, TakesExposurePlusLatency) {
   params.latency = 40ms;
   SimCamera camera(bench, params);
   camera.open();
-  camera.configure({20000.0, 1.0, 0, 0});
+  camera.configure({20000.0, 1.0, 0, 0, ""});
   const auto start = std::chrono::steady_clock::now();
   const drivers::Frame frame = camera.capture(1s);
   const auto took = std::chrono::steady_clock::now() - start;
@@ -216,7 +216,7 @@ TEST(SimCamera, InjectedTimeoutThrowsAfterTheTimeout) {
   params.latency = 1ms;
   SimCamera camera(bench, params);
   camera.open();
-  camera.configure({1000.0, 1.0, 0, 0});
+  camera.configure({1000.0, 1.0, 0, 0, ""});
   camera.inject_timeouts(1);
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -233,7 +233,7 @@ TEST(SimCamera, TimeoutShorterThanTheExposureFails) {
   auto bench = small_bench();
   SimCamera camera(bench, fast_camera());
   camera.open();
-  camera.configure({200000.0, 1.0, 0, 0});
+  camera.configure({200000.0, 1.0, 0, 0, ""});
   try {
     camera.capture(100ms);
     FAIL();

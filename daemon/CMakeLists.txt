@@ -1,2 +1,3 @@
 # The acquisition daemon's libraries and horizond itself (issue 7).
 add_subdirectory(core)
+add_subdirectory(api)

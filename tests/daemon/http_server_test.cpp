@@ -1,0 +1,272 @@
+// horizond's HTTP layer on loopback: JSON routes and errors, the request rules
+// (Host check, token, body limits, no chunked uploads, Content-Length), and
+// event streams that never take every worker.
+
+#include "horizon/daemon/api/http_server.hpp"
+
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <thread>
+
+namespace horizon::daemon::api {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Sends raw bytes (requests httplib's client would never send) and reads the
+// reply until the server closes or `wait` passes.
+std::string raw_exchange(int port, const std::string& request, std::chrono::seconds wait = 3s) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  timeval timeout{static_cast<time_t>(wait.count()), 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+    ::close(fd);
+    return "";
+  }
+  ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+  std::string reply;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t got = ::recv(fd, buffer, sizeof buffer, 0);
+    if (got <= 0) {
+      break;
+    }
+    reply.append(buffer, static_cast<std::size_t>(got));
+    if (reply.find("\r\n\r\n") != std::string::npos && reply.find("}") != std::string::npos) {
+      break;  // the JSON error bodies are small: one read holds them
+    }
+  }
+  ::close(fd);
+  return reply;
+}
+
+class HttpServerTest : public ::testing::Test {
+ protected:
+  void start(HttpSettings settings = {}) {
+    settings.port = 0;
+    server_ = std::make_unique<HttpServer>(settings);
+    server_->get("/status", [](const ApiRequest&) { return ApiReply::json({{"state", "idle"}}); });
+    server_->post("/echo",
+                  [](const ApiRequest& request) { return ApiReply::json(request.json()); });
+    server_->get("/sessions/([^/]+)", [](const ApiRequest& request) {
+      return ApiReply::json({{"id", request.captures.at(0)}});
+    });
+    server_->get("/fails", [](const ApiRequest&) -> ApiReply {
+      throw std::runtime_error("the disk caught fire");
+    });
+    server_->get("/refuses", [](const ApiRequest&) -> ApiReply {
+      throw ApiError(409, "busy", "a capture is running");
+    });
+    server_->stream("/events", [this](const ApiRequest&) {
+      auto sent = std::make_shared<int>(0);
+      return StreamNext([this, sent](std::stop_token stop) -> std::optional<std::string> {
+        if (*sent == 2) {
+          return std::nullopt;
+        }
+        if (hold_streams_) {
+          while (!stop.stop_requested() && hold_streams_) {
+            std::this_thread::sleep_for(5ms);
+          }
+        }
+        return "data: " + std::to_string((*sent)++) + "\n\n";
+      });
+    });
+    server_->start();
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  }
+  void TearDown() override {
+    hold_streams_ = false;
+    if (server_) {
+      server_->stop();
+    }
+  }
+
+  std::unique_ptr<HttpServer> server_;
+  std::unique_ptr<httplib::Client> client_;
+  std::atomic<bool> hold_streams_{false};
+};
+
+nlohmann::json body_of(const httplib::Result& result) {
+  return nlohmann::json::parse(result->body);
+}
+
+TEST_F(HttpServerTest, ServesJsonRoutesWithCaptures) {
+  start();
+  const auto status = client_->Get("/status");
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+  EXPECT_EQ(status->get_header_value("Content-Type"), "application/json");
+  EXPECT_EQ(body_of(status).at("state"), "idle");
+  const auto session = client_->Get("/sessions/2026-12-14T103107-coin");
+  EXPECT_EQ(body_of(session).at("id"), "2026-12-14T103107-coin");
+}
+
+TEST_F(HttpServerTest, ErrorsAreJsonWithStableCodes) {
+  start();
+  const auto missing = client_->Get("/no/such/thing");
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_EQ(body_of(missing).at("code"), "no_such_route");
+  const auto refused = client_->Get("/refuses");
+  EXPECT_EQ(refused->status, 409);
+  EXPECT_EQ(body_of(refused).at("code"), "busy");
+  EXPECT_EQ(body_of(refused).at("message"), "a capture is running");
+  const auto failed = client_->Get("/fails");
+  EXPECT_EQ(failed->status, 500);
+  EXPECT_EQ(body_of(failed).at("code"), "internal_error");
+  // The server lives on after a handler threw.
+  EXPECT_EQ(client_->Get("/status")->status, 200);
+}
+
+TEST_F(HttpServerTest, MalformedJsonIsA400) {
+  start();
+  const auto bad = client_->Post("/echo", "{\"name\": ", "application/json");
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_EQ(body_of(bad).at("code"), "malformed_json");
+  const auto good = client_->Post("/echo", "{\"name\": \"coin\"}", "application/json");
+  EXPECT_EQ(good->status, 200);
+  EXPECT_EQ(body_of(good).at("name"), "coin");
+}
+
+TEST_F(HttpServerTest, AForeignHostHeaderIsA403) {
+  HttpSettings settings;
+  settings.host_names = {"bench-1.lab"};
+  start(settings);
+  const std::string evil =
+      raw_exchange(server_->port(),
+                   "GET /status HTTP/1.1\r\nHost: evil.example:8470\r\nConnection: close\r\n\r\n");
+  EXPECT_NE(evil.find("HTTP/1.1 403"), std::string::npos) << evil;
+  EXPECT_NE(evil.find("foreign_host"), std::string::npos);
+  const std::string named =
+      raw_exchange(server_->port(),
+                   "GET /status HTTP/1.1\r\nHost: BENCH-1.lab:8470\r\nConnection: close\r\n\r\n");
+  EXPECT_NE(named.find("HTTP/1.1 200"), std::string::npos) << named;
+}
+
+TEST_F(HttpServerTest, MutatingRoutesNeedTheTokenWhenOneIsSet) {
+  HttpSettings settings;
+  settings.token = "s3cret-token";
+  start(settings);
+  EXPECT_EQ(client_->Get("/status")->status, 200) << "reading needs no token";
+  const auto none = client_->Post("/echo", "{}", "application/json");
+  EXPECT_EQ(none->status, 401);
+  EXPECT_EQ(body_of(none).at("code"), "unauthorized");
+  EXPECT_EQ(none->get_header_value("WWW-Authenticate"), "Bearer");
+  client_->set_bearer_token_auth("wrong-token!");
+  EXPECT_EQ(client_->Post("/echo", "{}", "application/json")->status, 401);
+  client_->set_bearer_token_auth("s3cret-token");
+  EXPECT_EQ(client_->Post("/echo", "{}", "application/json")->status, 200);
+}
+
+TEST_F(HttpServerTest, ListeningBeyondLoopbackWithoutATokenIsRefused) {
+  HttpSettings settings;
+  settings.listen_address = "0.0.0.0";
+  EXPECT_THROW(HttpServer{settings}, std::invalid_argument);
+  EXPECT_TRUE(is_loopback("127.0.0.1"));
+  EXPECT_TRUE(is_loopback("::1"));
+  EXPECT_TRUE(is_loopback("localhost"));
+  EXPECT_FALSE(is_loopback("192.168.1.20"));
+}
+
+TEST_F(HttpServerTest, ABodyOverTheLimitIsA413BeforeItIsRead) {
+  start();
+  const std::string reply = raw_exchange(server_->port(),
+                                         "POST /echo HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                         "Content-Type: application/json\r\n"
+                                         "Content-Length: 10485760\r\n\r\n{");
+  EXPECT_NE(reply.find("HTTP/1.1 413"), std::string::npos) << reply;
+  EXPECT_NE(reply.find("body_too_large"), std::string::npos);
+}
+
+TEST_F(HttpServerTest, APostWithoutContentLengthIsRefusedAtOnce) {
+  start();
+  const auto start_time = std::chrono::steady_clock::now();
+  const std::string reply = raw_exchange(
+      server_->port(), "POST /echo HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n{\"name\": \"coin\"}");
+  EXPECT_NE(reply.find("HTTP/1.1 411"), std::string::npos) << reply;
+  EXPECT_NE(reply.find("length_required"), std::string::npos);
+  EXPECT_LT(std::chrono::steady_clock::now() - start_time, 3s) << "no worker waits for the body";
+}
+
+TEST_F(HttpServerTest, ChunkedUploadsAreRefused) {
+  start();
+  const std::string reply = raw_exchange(server_->port(),
+                                         "POST /echo HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                         "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n");
+  EXPECT_NE(reply.find("HTTP/1.1 411"), std::string::npos) << reply;
+  EXPECT_NE(reply.find("chunked_body_refused"), std::string::npos);
+}
+
+TEST_F(HttpServerTest, StreamsServerSentEvents) {
+  start();
+  const auto events = client_->Get("/events");
+  ASSERT_TRUE(events);
+  EXPECT_EQ(events->status, 200);
+  EXPECT_EQ(events->get_header_value("Content-Type"), "text/event-stream");
+  EXPECT_EQ(events->get_header_value("Cache-Control"), "no-cache");
+  EXPECT_EQ(events->body, "data: 0\n\ndata: 1\n\n");
+}
+
+TEST_F(HttpServerTest, StreamsBeyondTheLimitAreRefusedAndStatusStillAnswers) {
+  HttpSettings settings;
+  settings.max_streams = 2;
+  settings.worker_threads = 6;
+  hold_streams_ = true;
+  start(settings);
+  std::vector<std::jthread> listeners;
+  for (int i = 0; i < 2; ++i) {
+    listeners.emplace_back([port = server_->port()] {
+      httplib::Client client("127.0.0.1", port);
+      client.Get("/events");
+    });
+  }
+  std::this_thread::sleep_for(200ms);  // both streams are open and held
+  const auto third = client_->Get("/events");
+  ASSERT_TRUE(third);
+  EXPECT_EQ(third->status, 503);
+  EXPECT_EQ(body_of(third).at("code"), "too_many_streams");
+  for (int i = 0; i < 20; ++i) {
+    const auto status = client_->Get("/status");
+    ASSERT_TRUE(status);
+    EXPECT_EQ(status->status, 200);
+  }
+  hold_streams_ = false;
+}
+
+TEST_F(HttpServerTest, StopEndsOpenStreams) {
+  hold_streams_ = true;
+  start();
+  std::jthread listener([port = server_->port()] {
+    httplib::Client client("127.0.0.1", port);
+    client.Get("/events");
+  });
+  std::this_thread::sleep_for(100ms);
+  const auto start_time = std::chrono::steady_clock::now();
+  server_->stop();
+  EXPECT_LT(std::chrono::steady_clock::now() - start_time, 5s);
+}
+
+TEST_F(HttpServerTest, APortInUseIsAClearError) {
+  start();
+  HttpSettings settings;
+  settings.port = server_->port();
+  HttpServer second(settings);
+  try {
+    second.start();
+    FAIL() << "two servers on one port";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(std::to_string(server_->port())), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace horizon::daemon::api

@@ -118,9 +118,9 @@ std::string survey_notes(const Survey& survey) {
 HardwareFault busy_fault(const Survey& survey, const std::string& wanted) {
   return HardwareFault(FaultCode::DeviceBusy,
                        "the USB relay board at " + joined(survey.busy) +
-                           " is in use by another program, so " + wanted +
-                           " could not be opened; stop that program (another horizond, usbrelay) "
-                           "and start again" +
+                           " is held by another program or driver, so " + wanted +
+                           " could not be claimed; stop that program (another horizond, "
+                           "usbrelay) and start again" +
                            survey_notes(survey));
 }
 

@@ -125,16 +125,19 @@ HardwareFault busy_fault(const Survey& survey, const std::string& wanted) {
 }
 
 HardwareFault not_found_fault(const Survey& survey, const config::UsbHidRelays& config) {
-  const std::string wanted = config.serial.empty()
-                                 ? "no dcttech USB relay board (16c0:05df, \"www.dcttech.com\", "
-                                   "\"USBRelay" +
-                                       std::to_string(config.channels) + "\")"
-                                 : "no USB relay board with serial " + config.serial;
+  if (config.serial.empty()) {
+    return HardwareFault(FaultCode::DeviceNotFound,
+                         "no dcttech USB relay board (16c0:05df, \"www.dcttech.com\", \"USBRelay" +
+                             std::to_string(config.channels) +
+                             "\") is on the USB bus; check the board's cable (`lsusb -d "
+                             "16c0:05df` lists it when it is plugged in)" +
+                             survey_notes(survey));
+  }
   const std::string found =
       survey.boards.empty() ? "" : " (boards found: " + board_names(survey) + ")";
   return HardwareFault(FaultCode::DeviceNotFound,
-                       wanted + " is on the USB bus" + found +
-                           "; check the board's cable and relays.usb-hid.serial" +
+                       "no USB relay board with serial " + config.serial + " is on the USB bus" +
+                           found + "; check relays.usb-hid.serial, and the board's cable" +
                            survey_notes(survey));
 }
 
@@ -157,7 +160,7 @@ FoundBoard select_by_serial(Survey& survey, const config::UsbHidRelays& config) 
     }
   }
   if (!survey.busy.empty()) {
-    throw busy_fault(survey, "the board with serial " + config.serial);
+    throw busy_fault(survey, "it (it may be the board with serial " + config.serial + ")");
   }
   throw not_found_fault(survey, config);
 }

@@ -97,6 +97,20 @@ TEST(UsbHidFaults, ARelayThatSwitchesItselfOnIsNamedToo) {
             Not(HasSubstr("relay 1 (channel 0) should")), HasSubstr("relays on: relays 1, 8")));
 }
 
+TEST(UsbHidFaults, DestructionWithAWeldedRelayLogsItAndStillReleasesTheBoard) {
+  FakeUsb usb;
+  FakeUsbDevice& board = usb.add_relay_board("ABCDE");
+  auto bank = open_dcttech_relay_bank(kEightRelays, usb.bus());
+  board.stuck_on = 0b1;
+  usb.clear_calls();
+  bank.reset();  // must not throw
+  EXPECT_THAT(usb.calls(),
+              ElementsAreArray(expect::sequence(
+                  {expect::all_off("1-1"), {expect::release("1-1"), expect::close("1-1")}})));
+  EXPECT_FALSE(board.claimed);
+  EXPECT_EQ(board.open_handles, 0);
+}
+
 class UsbHidUnplug : public ::testing::TestWithParam<int> {};
 
 TEST_P(UsbHidUnplug, MidSessionIsDeviceGoneInTheTechniciansWords) {

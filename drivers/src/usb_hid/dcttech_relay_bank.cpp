@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "board_faults.hpp"
 #include "board_finder.hpp"
 #include "dcttech_protocol.hpp"
 #include "horizon/drivers/hardware_fault.hpp"
@@ -16,15 +17,10 @@ namespace horizon::drivers::usb_hid {
 namespace {
 
 constexpr int kReportLength = static_cast<int>(dcttech::kReportSize);
+constexpr const char* kAllOffVerified = "every relay was switched off and reads off";
 
 std::uint8_t bit_of(int relay) {
   return static_cast<std::uint8_t>(1U << (relay - 1));
-}
-
-// The failures that mean the board has left the bus (or its USB link died).
-bool board_gone(int status) {
-  return status == usb_status::kNoDevice || status == usb_status::kIo ||
-         status == usb_status::kPipe;
 }
 
 class DcttechRelayBank final : public RelayBank {
@@ -124,22 +120,24 @@ class DcttechRelayBank final : public RelayBank {
       return;
     }
     const std::string mismatch = mismatch_sentence(expected, reported, board_.relay_count);
-    const std::string outcome = try_all_off_after_mismatch();
+    const std::string outcome = attempt_all_off();
     throw HardwareFault(FaultCode::ReadBackMismatch,
                         board_label() + ": after " + action + ", " + mismatch +
                             " (relays on: " + relays_on_list(reported, board_.relay_count) + "); " +
                             outcome + "; replug the board, and replace it if this happens again");
   }
 
-  // Never throws: the caller is already reporting a fault.
-  std::string try_all_off_after_mismatch() {
+  // Sends all-off and reads it back without throwing, for the paths that are
+  // already reporting a fault or cannot throw. Returns what happened, in words.
+  std::string attempt_all_off() {
     expected_ = 0;
     dcttech::Report report{};
     const int sent = dcttech::send_command(*bus_, handle(), dcttech::all_off_command());
     const int read = sent == kReportLength ? dcttech::read_state(*bus_, handle(), report) : sent;
     if (read != kReportLength) {
-      gone_ = gone_ || board_gone(read);
-      return "switching every relay off failed too (" + usb_status_name(read) +
+      gone_ = gone_ || means_board_gone(read);
+      return "switching every relay off failed (" +
+             (read < 0 ? usb_status_name(read) : std::to_string(read) + " bytes") +
              "), so unplug the board to be sure the lamps are off";
     }
     const std::uint8_t still_on = dcttech::parse_state(report).relays_on & relay_mask();
@@ -148,57 +146,24 @@ class DcttechRelayBank final : public RelayBank {
              relays_on_list(still_on, board_.relay_count) +
              " on, so unplug the board to be sure the lamps are off";
     }
-    return "every relay was switched off and reads off";
+    return kAllOffVerified;
   }
 
   void throw_if_gone() const {
     if (gone_) {
-      throw HardwareFault(FaultCode::DeviceGone,
-                          board_label() +
-                              " has disappeared from the USB bus; its relays drop "
-                              "with USB power, so the lamps are off; check the "
-                              "cable and restart horizond");
+      throw gone_earlier_fault(board_label());
     }
   }
 
   [[noreturn]] void fail(int status, const std::string& action) {
-    if (board_gone(status)) {
-      gone_ = true;
-      const std::string unplug = status == usb_status::kNoDevice
-                                     ? ""
-                                     : " (if it is still plugged in, unplug it: only then are its "
-                                       "relays surely off)";
-      throw HardwareFault(FaultCode::DeviceGone,
-                          board_label() + " disappeared from the USB bus while " + action + " (" +
-                              usb_status_name(status) +
-                              "); its relays drop with USB power, so the lamps are off" + unplug +
-                              "; check the cable");
-    }
-    if (status == usb_status::kTimeout) {
-      throw HardwareFault(FaultCode::IoError,
-                          board_label() + " did not answer within " +
-                              std::to_string(dcttech::kTimeoutMs) + " ms while " + action +
-                              "; its relays may be in any state, so unplug the board to switch "
-                              "the lamps off, then replug it");
-    }
-    const std::string what = status >= 0 ? "moved " + std::to_string(status) + " of " +
-                                               std::to_string(kReportLength) + " bytes"
-                                         : "failed (" + usb_status_name(status) + ")";
-    throw HardwareFault(FaultCode::IoError, board_label() + ": the USB transfer " + what +
-                                                " while " + action + "; replug the board");
+    gone_ = means_board_gone(status);
+    throw transfer_fault(board_label(), status, action);
   }
 
   // The destructor's all-off: logged, never thrown.
   void leave_all_off() {
-    dcttech::Report report{};
-    const int sent = dcttech::send_command(*bus_, handle(), dcttech::all_off_command());
-    const int read = sent == kReportLength ? dcttech::read_state(*bus_, handle(), report) : sent;
-    if (read != kReportLength) {
-      spdlog::error("{}: switching every relay off on closing failed ({}); unplug the board",
-                    board_label(), usb_status_name(read));
-    } else if (const std::uint8_t on = dcttech::parse_state(report).relays_on & relay_mask()) {
-      spdlog::error("{}: after switching every relay off on closing, {} still on; unplug the board",
-                    board_label(), relays_on_list(on, board_.relay_count));
+    if (const std::string outcome = attempt_all_off(); outcome != kAllOffVerified) {
+      spdlog::error("{} on closing: {}", board_label(), outcome);
     }
   }
 

@@ -6,7 +6,9 @@ namespace horizon::drivers::gpio_detail {
 
 namespace {
 
-bool names_a_path(const std::string& spec) { return spec.find('/') != std::string::npos; }
+bool names_a_path(const std::string& spec) {
+  return spec.find('/') != std::string::npos;
+}
 
 // Errors with which open() says "there is no GPIO chip here".
 bool means_absent(const std::system_error& error) {
@@ -69,7 +71,9 @@ OpenedChip open_by_path(GpioChipPort& port, const std::string& path) {
   }
 }
 
-std::string base_name(const std::string& path) { return path.substr(path.rfind('/') + 1); }
+std::string base_name(const std::string& path) {
+  return path.substr(path.rfind('/') + 1);
+}
 
 // Name first: a label is only a fallback, and two chips with the same label
 // (identical expander boards) would make the choice a guess.
@@ -108,8 +112,8 @@ OpenedChip open_by_name_or_label(GpioChipPort& port, const std::string& spec) {
 
 HardwareFault busy_fault(const std::string& chip_name, unsigned offset, const std::string& consumer,
                          const std::string& role) {
-  const std::string holder = consumer.empty() ? "the kernel or another program (no consumer name)"
-                                              : "'" + consumer + "'";
+  const std::string holder =
+      consumer.empty() ? "the kernel or another program (no consumer name)" : "'" + consumer + "'";
   return HardwareFault(FaultCode::DeviceBusy,
                        "line " + std::to_string(offset) + " of " + chip_name +
                            " is already used by " + holder + " (wanted for " + role +
@@ -152,9 +156,8 @@ OpenedChip open_chip(GpioChipPort& port, const std::string& spec) {
 std::unique_ptr<GpioLineRequest> request_lines(OpenedChip& chip,
                                                const GpioLineRequestConfig& config,
                                                const LineRole& role) {
-  const std::string what =
-      "lines " + join_offsets(config.offsets) + " of " + chip.info.name + " as " +
-      direction_name(config.direction);
+  const std::string what = "lines " + join_offsets(config.offsets) + " of " + chip.info.name +
+                           " as " + direction_name(config.direction);
   for (std::size_t i = 0; i < config.offsets.size(); ++i) {
     check_line_exists(chip, config.offsets[i], role(i));
   }
@@ -171,9 +174,8 @@ std::unique_ptr<GpioLineRequest> request_lines(OpenedChip& chip,
       if (used) {
         throw busy_fault(chip.info.name, config.offsets[*used], holder.consumer, role(*used));
       }
-      throw HardwareFault(FaultCode::DeviceBusy,
-                          "cannot request " + what + ": a line is busy (" +
-                              error.code().message() + ")");
+      throw HardwareFault(FaultCode::DeviceBusy, "cannot request " + what + ": a line is busy (" +
+                                                     error.code().message() + ")");
     }
     throw HardwareFault(FaultCode::IoError,
                         "cannot request " + what + ": " + error.code().message());
@@ -201,3 +203,7 @@ std::string join_offsets(const std::vector<unsigned>& offsets) {
 }
 
 }  // namespace horizon::drivers::gpio_detail
+
+#if HORIZON_GPIOD_MAJOR != 1 && HORIZON_GPIOD_MAJOR != 2
+#error "HORIZON_GPIOD_MAJOR must be 1 or 2 (the libgpiod major version)"
+#endif

@@ -102,7 +102,9 @@ std::optional<bool> GpioOperatorInput::interlock_closed() {
   return read_lines("reading the door interlock")[kInterlockIndex];
 }
 
-std::string GpioOperatorInput::describe() const { return description_; }
+std::string GpioOperatorInput::describe() const {
+  return description_;
+}
 
 std::vector<bool> GpioOperatorInput::read_lines(const char* purpose) {
   try {

@@ -20,9 +20,9 @@ void check_config(const config::GpioRelays& config) {
     throw std::invalid_argument("relays.gpio.lines: no lines given");
   }
   if (config.active_low.size() != config.lines.size()) {
-    throw std::invalid_argument("relays.gpio.active_low: " +
-                                std::to_string(config.active_low.size()) + " values for " +
-                                std::to_string(config.lines.size()) + " lines");
+    throw std::invalid_argument(
+        "relays.gpio.active_low: " + std::to_string(config.active_low.size()) + " values for " +
+        std::to_string(config.lines.size()) + " lines");
   }
 }
 
@@ -74,7 +74,9 @@ GpioRelayBank::~GpioRelayBank() {
   }
 }
 
-int GpioRelayBank::channel_count() const { return static_cast<int>(config_.lines.size()); }
+int GpioRelayBank::channel_count() const {
+  return static_cast<int>(config_.lines.size());
+}
 
 void GpioRelayBank::set(int channel, bool on) {
   if (channel < 0 || channel >= channel_count()) {
@@ -99,11 +101,14 @@ std::optional<std::vector<bool>> GpioRelayBank::read_back() {
   try {
     return lines_->get_values();
   } catch (const std::system_error& error) {
-    throw gpio_detail::line_fault(error, chip_name_, "reading back lines " + join_offsets(config_.lines));
+    throw gpio_detail::line_fault(error, chip_name_,
+                                  "reading back lines " + join_offsets(config_.lines));
   }
 }
 
-std::string GpioRelayBank::describe() const { return description_; }
+std::string GpioRelayBank::describe() const {
+  return description_;
+}
 
 // Every switch writes all lines, so one call leaves the whole bank in a known state.
 void GpioRelayBank::drive(const std::vector<bool>& values, const std::string& action) {

@@ -107,8 +107,8 @@ class Libgpiod1Chip final : public GpioChip {
     gpiod::line_request request;
     request.consumer = config.consumer;
     const bool output = config.direction == GpioDirection::Output;
-    request.request_type = output ? gpiod::line_request::DIRECTION_OUTPUT
-                                  : gpiod::line_request::DIRECTION_INPUT;
+    request.request_type =
+        output ? gpiod::line_request::DIRECTION_OUTPUT : gpiod::line_request::DIRECTION_INPUT;
     if (active_low) {
       request.flags = gpiod::line_request::FLAG_ACTIVE_LOW;
     }
@@ -134,7 +134,9 @@ class Libgpiod1Port final : public GpioChipPort {
 
 }  // namespace
 
-std::unique_ptr<GpioChipPort> make_libgpiod_port() { return std::make_unique<Libgpiod1Port>(); }
+std::unique_ptr<GpioChipPort> make_libgpiod_port() {
+  return std::make_unique<Libgpiod1Port>();
+}
 
 }  // namespace horizon::drivers
 

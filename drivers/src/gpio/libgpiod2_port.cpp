@@ -101,7 +101,9 @@ class Libgpiod2Port final : public GpioChipPort {
 
 }  // namespace
 
-std::unique_ptr<GpioChipPort> make_libgpiod_port() { return std::make_unique<Libgpiod2Port>(); }
+std::unique_ptr<GpioChipPort> make_libgpiod_port() {
+  return std::make_unique<Libgpiod2Port>();
+}
 
 }  // namespace horizon::drivers
 

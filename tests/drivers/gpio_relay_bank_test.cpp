@@ -30,6 +30,13 @@ config::GpioRelays relays_on(const std::string& chip, bool active_low = true) {
   return relays;
 }
 
+// The 8 lines of the Raspberry Pi's second chip, the firmware's expander.
+config::GpioRelays relays_on_expander(const std::string& chip) {
+  config::GpioRelays relays = relays_on(chip);
+  relays.lines = {0, 1, 2, 3, 4, 5, 6, 7};
+  return relays;
+}
+
 class GpioRelayBankTest : public ::testing::Test {
  protected:
   GpioRelayBankTest() {
@@ -143,18 +150,18 @@ TEST_F(GpioRelayBankTest, ReadBackReturnsTheValuesReadFromTheLines) {
 }
 
 TEST_F(GpioRelayBankTest, FindsTheChipByPath) {
-  GpioRelayBank bank(gpio, relays_on("/dev/gpiochip1"));
+  GpioRelayBank bank(gpio, relays_on_expander("/dev/gpiochip1"));
   EXPECT_THAT(gpio.calls(), ElementsAre("open /dev/gpiochip1", HasSubstr("request gpiochip1 ")));
 }
 
 TEST_F(GpioRelayBankTest, FindsTheChipByName) {
-  GpioRelayBank bank(gpio, relays_on("gpiochip1"));
+  GpioRelayBank bank(gpio, relays_on_expander("gpiochip1"));
   EXPECT_THAT(gpio.calls(), ElementsAre("open /dev/gpiochip0", "close gpiochip0",
                                         "open /dev/gpiochip1", HasSubstr("request gpiochip1 ")));
 }
 
 TEST_F(GpioRelayBankTest, FindsTheChipByLabel) {
-  GpioRelayBank bank(gpio, relays_on("raspberrypi-exp-gpio"));
+  GpioRelayBank bank(gpio, relays_on_expander("raspberrypi-exp-gpio"));
   EXPECT_THAT(gpio.calls(), ElementsAre("open /dev/gpiochip0", "close gpiochip0",
                                         "open /dev/gpiochip1", HasSubstr("request gpiochip1 ")));
   EXPECT_THAT(bank.describe(), HasSubstr("gpiochip1 'raspberrypi-exp-gpio'"));
@@ -163,7 +170,7 @@ TEST_F(GpioRelayBankTest, FindsTheChipByLabel) {
 TEST_F(GpioRelayBankTest, RefusesALabelTwoChipsShare) {
   gpio.add_chip("gpiochip2", "raspberrypi-exp-gpio", 8);
   const HardwareFault fault =
-      fault_of([&] { GpioRelayBank bank(gpio, relays_on("raspberrypi-exp-gpio")); });
+      fault_of([&] { GpioRelayBank bank(gpio, relays_on_expander("raspberrypi-exp-gpio")); });
   EXPECT_EQ(fault.code(), FaultCode::DeviceNotFound);
   EXPECT_THAT(fault.what(), HasSubstr("two GPIO chips are labelled 'raspberrypi-exp-gpio' "
                                       "(gpiochip1 and gpiochip2)"));

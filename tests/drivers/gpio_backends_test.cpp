@@ -57,6 +57,17 @@ TEST(GpioBackends, RelayBankOnAMissingPathIsDeviceNotFoundNamingIt) {
   }
 }
 
+// libgpiod checks that the device is a GPIO chip before using it.
+TEST(GpioBackends, RelayBankOnADeviceThatIsNoGpioChipIsDeviceNotFound) {
+  try {
+    open_gpio_relay_bank(relays_on("/dev/null"));
+    FAIL() << "used /dev/null as a GPIO chip";
+  } catch (const HardwareFault& fault) {
+    EXPECT_EQ(fault.code(), FaultCode::DeviceNotFound) << fault.what();
+    EXPECT_THAT(fault.what(), HasSubstr("GPIO chip /dev/null is not a GPIO chip"));
+  }
+}
+
 TEST(GpioBackends, OperatorInputOnAMachineWithoutTheChipIsDeviceNotFoundNamingIt) {
   skip_if_machine_has("/dev/gpiochip0");
   config::GpioOperatorInput input;

@@ -64,8 +64,11 @@ OpenedChip open_by_path(GpioChipPort& port, const std::string& path) {
     return opened;
   } catch (const std::system_error& error) {
     if (means_absent(error)) {
+      const std::string problem = error.code() == std::errc::no_such_file_or_directory
+                                      ? " does not exist; "
+                                      : " is not a GPIO chip (" + error.code().message() + "); ";
       throw HardwareFault(FaultCode::DeviceNotFound,
-                          "GPIO chip " + path + " does not exist; " + chips_present(port));
+                          "GPIO chip " + path + problem + chips_present(port));
     }
     throw open_fault(error, path);
   }
@@ -143,6 +146,17 @@ std::optional<std::size_t> first_used_line(OpenedChip& chip, const GpioLineReque
   return std::nullopt;
 }
 
+// The same, after a failed request: a second failure must not hide the first.
+std::optional<std::size_t> first_used_line_if_known(OpenedChip& chip,
+                                                    const GpioLineRequestConfig& config,
+                                                    GpioLineInfo& holder) {
+  try {
+    return first_used_line(chip, config, holder);
+  } catch (const std::system_error&) {
+    return std::nullopt;
+  }
+}
+
 const char* direction_name(GpioDirection direction) {
   return direction == GpioDirection::Output ? "outputs" : "inputs";
 }
@@ -170,7 +184,7 @@ std::unique_ptr<GpioLineRequest> request_lines(OpenedChip& chip,
   } catch (const std::system_error& error) {
     // Another program may have taken a line between the check and the request.
     if (error.code() == std::errc::device_or_resource_busy) {
-      const auto used = first_used_line(chip, config, holder);
+      const auto used = first_used_line_if_known(chip, config, holder);
       if (used) {
         throw busy_fault(chip.info.name, config.offsets[*used], holder.consumer, role(*used));
       }

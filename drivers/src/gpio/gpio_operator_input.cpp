@@ -65,6 +65,7 @@ GpioOperatorInput::GpioOperatorInput(GpioChipPort& port, const config::GpioOpera
   gpio_detail::OpenedChip opened = gpio_detail::open_chip(port, config_.chip);
   chip_name_ = opened.info.name;
   description_ = describe_input(opened, config_);
+  lines_read_ = "lines " + gpio_detail::join_offsets(input_request(config_).offsets);
   lines_ = gpio_detail::request_lines(opened, input_request(config_), line_role);
   chip_ = std::move(opened.chip);
 }
@@ -107,10 +108,12 @@ std::string GpioOperatorInput::describe() const {
 }
 
 std::vector<bool> GpioOperatorInput::read_lines(const char* purpose) {
+  std::lock_guard lock(mutex_);
   try {
     return lines_->get_values();
   } catch (const std::system_error& error) {
-    throw gpio_detail::line_fault(error, chip_name_, purpose);
+    throw gpio_detail::line_fault(error, chip_name_,
+                                  std::string(purpose) + " (" + lines_read_ + ")");
   }
 }
 

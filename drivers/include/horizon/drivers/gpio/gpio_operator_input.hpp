@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "horizon/config/rig_config.hpp"
@@ -57,6 +58,8 @@ class GpioOperatorInput final : public OperatorInput {
   PollClock& clock_;
   std::string chip_name_;
   std::string description_;
+  std::string lines_read_;  // "lines 17, 27", for messages
+  std::mutex mutex_;        // the lamp guard reads the interlock while a wait polls
   std::unique_ptr<GpioChip> chip_;
   std::unique_ptr<GpioLineRequest> lines_;  // [continue, interlock?]; destroyed before chip_
 };

@@ -81,14 +81,35 @@ TEST_F(GpioOperatorInputTest, RequestsBothLinesAsInputsWithConsumerHorizond) {
   GpioOperatorInput input(gpio, with_interlock(), gpio.clock());
   EXPECT_THAT(gpio.calls(), ElementsAre("open /dev/gpiochip0",
                                         "request gpiochip0 input consumer=horizond lines=17,27 "
-                                        "active_low=1,1"));
+                                        "active_low=1,1 bias=up,up"));
 }
 
 TEST_F(GpioOperatorInputTest, RequestsOnlyTheContinueLineWithoutAnInterlock) {
   config::GpioOperatorInput config = without_interlock();
   config.continue_active_low = false;
   GpioOperatorInput input(gpio, config, gpio.clock());
-  EXPECT_EQ(gpio.calls().back(), "request gpiochip0 input consumer=horizond lines=17 active_low=0");
+  EXPECT_EQ(gpio.calls().back(),
+            "request gpiochip0 input consumer=horizond lines=17 active_low=0 bias=down");
+}
+
+// A broken wire or an unplugged pedal must read "released" and "door open".
+TEST(GpioOperatorInputUnwired, InputsRestInactiveThroughTheirPullResistors) {
+  FakeGpio gpio;
+  gpio.add_chip("gpiochip0", "pinctrl-bcm2711", 58);
+  GpioOperatorInput input(gpio, with_interlock(), gpio.clock());
+  EXPECT_TRUE(gpio.level("gpiochip0", kContinue));
+  EXPECT_EQ(input.wait_for_continue(200ms, {}), OperatorAnswer::TimedOut);
+  EXPECT_EQ(input.interlock_closed(), std::optional<bool>(false));
+
+  config::GpioOperatorInput active_high = with_interlock();
+  active_high.continue_line = 22;
+  active_high.continue_active_low = false;
+  active_high.interlock_line = 23;
+  active_high.interlock_active_low = false;
+  GpioOperatorInput other(gpio, active_high, gpio.clock());
+  EXPECT_FALSE(gpio.level("gpiochip0", 22));
+  EXPECT_EQ(other.wait_for_continue(200ms, {}), OperatorAnswer::TimedOut);
+  EXPECT_EQ(other.interlock_closed(), std::optional<bool>(false));
 }
 
 TEST_F(GpioOperatorInputTest, BouncyPressCountsOnceWhenStableForTheDebounceTime) {

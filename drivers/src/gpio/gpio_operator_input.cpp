@@ -25,15 +25,23 @@ class SteadyPollClock final : public PollClock {
 constexpr std::size_t kContinueIndex = 0;
 constexpr std::size_t kInterlockIndex = 1;
 
+// Pulled toward the inactive level, so a broken wire or an unplugged pedal
+// reads "released" and "door open", never "pressed" or "closed".
+GpioBias resting_bias(bool active_low) {
+  return active_low ? GpioBias::PullUp : GpioBias::PullDown;
+}
+
 GpioLineRequestConfig input_request(const config::GpioOperatorInput& config) {
   GpioLineRequestConfig request;
   request.consumer = gpio_detail::kConsumer;
   request.direction = GpioDirection::Input;
   request.offsets = {config.continue_line};
   request.active_low = {config.continue_active_low};
+  request.bias = {resting_bias(config.continue_active_low)};
   if (config.interlock_line) {
     request.offsets.push_back(*config.interlock_line);
     request.active_low.push_back(config.interlock_active_low);
+    request.bias.push_back(resting_bias(config.interlock_active_low));
   }
   return request;
 }

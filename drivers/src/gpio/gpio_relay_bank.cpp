@@ -33,6 +33,8 @@ GpioLineRequestConfig output_request(const config::GpioRelays& config) {
   request.offsets = config.lines;
   request.active_low = config.active_low;
   request.initial_values.assign(config.lines.size(), false);
+  // The relay board's own resistors set its rest state (docs/hardware.md).
+  request.bias.assign(config.lines.size(), GpioBias::AsIs);
   return request;
 }
 

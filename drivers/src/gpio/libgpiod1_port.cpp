@@ -1,6 +1,8 @@
 // The GPIO seam on libgpiod 1.x (Debian 12 "bookworm": 1.6), uAPI v1.
 #if HORIZON_GPIOD_MAJOR == 1
 
+#include <algorithm>
+#include <bitset>
 #include <gpiod.hpp>
 
 #include "gpio_lines.hpp"
@@ -10,12 +12,43 @@ namespace horizon::drivers {
 
 namespace {
 
-// libgpiod 1.x applies one set of flags to a whole bulk request, so lines of
-// different polarity need one bulk request each; the caller sees one request.
-struct PolarityGroup {
+// libgpiod 1.x applies one set of flags to a whole bulk request, so lines with
+// different flags (polarity, bias) need one bulk request each; the caller sees
+// one request.
+struct FlagGroup {
+  std::bitset<32> flags;
   std::vector<std::size_t> indices;  // into the caller's offsets
   gpiod::line_bulk bulk;
 };
+
+std::bitset<32> line_flags(const GpioLineRequestConfig& config, std::size_t index) {
+  std::bitset<32> flags;
+  if (config.active_low.at(index)) {
+    flags |= gpiod::line_request::FLAG_ACTIVE_LOW;
+  }
+  if (config.bias.at(index) == GpioBias::PullUp) {
+    flags |= gpiod::line_request::FLAG_BIAS_PULL_UP;
+  }
+  if (config.bias.at(index) == GpioBias::PullDown) {
+    flags |= gpiod::line_request::FLAG_BIAS_PULL_DOWN;
+  }
+  return flags;
+}
+
+// The lines grouped by their flags, in the order the flags first appear.
+std::vector<FlagGroup> flag_groups(const GpioLineRequestConfig& config) {
+  std::vector<FlagGroup> groups;
+  for (std::size_t i = 0; i < config.offsets.size(); ++i) {
+    const std::bitset<32> flags = line_flags(config, i);
+    auto group = std::find_if(groups.begin(), groups.end(),
+                              [&](const FlagGroup& g) { return g.flags == flags; });
+    if (group == groups.end()) {
+      group = groups.insert(groups.end(), FlagGroup{flags, {}, {}});
+    }
+    group->indices.push_back(i);
+  }
+  return groups;
+}
 
 class Libgpiod1LineRequest final : public GpioLineRequest {
  public:
@@ -27,10 +60,10 @@ class Libgpiod1LineRequest final : public GpioLineRequest {
     }
   }
 
-  void add(PolarityGroup group) { groups_.push_back(std::move(group)); }
+  void add(FlagGroup group) { groups_.push_back(std::move(group)); }
 
   void set_values(const std::vector<bool>& values) override {
-    for (const PolarityGroup& group : groups_) {
+    for (const FlagGroup& group : groups_) {
       std::vector<int> wire;
       for (const std::size_t index : group.indices) {
         wire.push_back(values.at(index) ? 1 : 0);
@@ -41,7 +74,7 @@ class Libgpiod1LineRequest final : public GpioLineRequest {
 
   std::vector<bool> get_values() override {
     std::vector<bool> values(line_count_, false);
-    for (const PolarityGroup& group : groups_) {
+    for (const FlagGroup& group : groups_) {
       const std::vector<int> wire = group.bulk.get_values();
       for (std::size_t k = 0; k < group.indices.size(); ++k) {
         values[group.indices[k]] = wire.at(k) != 0;
@@ -51,7 +84,7 @@ class Libgpiod1LineRequest final : public GpioLineRequest {
   }
 
   void release() override {
-    for (const PolarityGroup& group : groups_) {
+    for (const FlagGroup& group : groups_) {
       group.bulk.release();
     }
     groups_.clear();
@@ -59,7 +92,7 @@ class Libgpiod1LineRequest final : public GpioLineRequest {
 
  private:
   std::size_t line_count_;
-  std::vector<PolarityGroup> groups_;
+  std::vector<FlagGroup> groups_;
 };
 
 class Libgpiod1Chip final : public GpioChip {
@@ -76,48 +109,30 @@ class Libgpiod1Chip final : public GpioChip {
 
   std::unique_ptr<GpioLineRequest> request_lines(const GpioLineRequestConfig& config) override {
     auto request = std::make_unique<Libgpiod1LineRequest>(config.offsets.size());
-    for (const bool active_low : {false, true}) {
-      PolarityGroup group = polarity_group(config, active_low);
-      if (!group.indices.empty()) {
-        request_group(group, config, active_low);
-        request->add(std::move(group));  // released by `request` if a later group fails
-      }
+    for (FlagGroup& group : flag_groups(config)) {
+      request_group(group, config);
+      request->add(std::move(group));  // released by `request` if a later group fails
     }
     return request;
   }
 
  private:
-  PolarityGroup polarity_group(const GpioLineRequestConfig& config, bool active_low) const {
-    PolarityGroup group;
+  void request_group(FlagGroup& group, const GpioLineRequestConfig& config) const {
     std::vector<unsigned> offsets;
-    for (std::size_t i = 0; i < config.offsets.size(); ++i) {
-      if (config.active_low.at(i) == active_low) {
-        group.indices.push_back(i);
-        offsets.push_back(config.offsets[i]);
-      }
-    }
-    if (!offsets.empty()) {
-      group.bulk = chip_.get_lines(offsets);
-    }
-    return group;
-  }
-
-  static void request_group(const PolarityGroup& group, const GpioLineRequestConfig& config,
-                            bool active_low) {
-    gpiod::line_request request;
-    request.consumer = config.consumer;
-    const bool output = config.direction == GpioDirection::Output;
-    request.request_type =
-        output ? gpiod::line_request::DIRECTION_OUTPUT : gpiod::line_request::DIRECTION_INPUT;
-    if (active_low) {
-      request.flags = gpiod::line_request::FLAG_ACTIVE_LOW;
-    }
     std::vector<int> initial;  // logical: the kernel applies active-low
-    if (output) {
-      for (const std::size_t index : group.indices) {
+    const bool output = config.direction == GpioDirection::Output;
+    for (const std::size_t index : group.indices) {
+      offsets.push_back(config.offsets[index]);
+      if (output) {
         initial.push_back(config.initial_values.at(index) ? 1 : 0);
       }
     }
+    gpiod::line_request request;
+    request.consumer = config.consumer;
+    request.request_type =
+        output ? gpiod::line_request::DIRECTION_OUTPUT : gpiod::line_request::DIRECTION_INPUT;
+    request.flags = group.flags;
+    group.bulk = chip_.get_lines(offsets);
     group.bulk.request(request, initial);
   }
 

@@ -18,6 +18,18 @@ gpiod::line::value wire_value(bool active) {
   return active ? gpiod::line::value::ACTIVE : gpiod::line::value::INACTIVE;
 }
 
+gpiod::line::bias wire_bias(GpioBias bias) {
+  switch (bias) {
+    case GpioBias::PullUp:
+      return gpiod::line::bias::PULL_UP;
+    case GpioBias::PullDown:
+      return gpiod::line::bias::PULL_DOWN;
+    case GpioBias::AsIs:
+      break;
+  }
+  return gpiod::line::bias::AS_IS;
+}
+
 class Libgpiod2LineRequest final : public GpioLineRequest {
  public:
   Libgpiod2LineRequest(gpiod::line_request request, gpiod::line::offsets offsets)
@@ -50,12 +62,13 @@ class Libgpiod2LineRequest final : public GpioLineRequest {
   gpiod::line::offsets offsets_;
 };
 
-// uAPI v2 takes settings per line, so one request covers mixed polarity.
+// uAPI v2 takes settings per line, so one request covers mixed settings.
 gpiod::line_settings line_settings(const GpioLineRequestConfig& config, std::size_t index) {
   gpiod::line_settings settings;
   const bool output = config.direction == GpioDirection::Output;
   settings.set_direction(output ? gpiod::line::direction::OUTPUT : gpiod::line::direction::INPUT);
   settings.set_active_low(config.active_low.at(index));
+  settings.set_bias(wire_bias(config.bias.at(index)));
   if (output) {
     settings.set_output_value(wire_value(config.initial_values.at(index)));
   }

@@ -109,6 +109,7 @@ class FakeChip final : public GpioChip {
       line.consumer = config.consumer;
       line.active_low = config.active_low.at(i);
       line.output = config.direction == GpioDirection::Output;
+      line.bias = config.bias.at(i);
       if (line.output) {
         line.high = config.initial_values.at(i) != line.active_low;
       }
@@ -121,12 +122,16 @@ class FakeChip final : public GpioChip {
     std::string call = "request " + name_ + " " + direction_name(config.direction) +
                        " consumer=" + config.consumer + " lines=" + joined(config.offsets) +
                        " active_low=" + joined(config.active_low);
+    if (std::any_of(config.bias.begin(), config.bias.end(),
+                    [](GpioBias bias) { return bias != GpioBias::AsIs; })) {
+      call += " bias=" + joined(config.bias);
+    }
     if (config.direction == GpioDirection::Output) {
       call += " initial=" + joined(config.initial_values);
     }
     gpio_.log(call);
     gpio_.record({name_, config.consumer, config.direction, config.offsets, config.active_low,
-                  config.initial_values});
+                  config.initial_values, config.bias});
   }
 
   // As the kernel: the whole request fails if any line is bad or taken.
@@ -197,7 +202,7 @@ void FakeGpio::fail_line_operations(const std::string& chip_name, int error) {
 }
 
 void FakeGpio::set_level(const std::string& chip_name, unsigned offset, bool high) {
-  chip(chip_name).lines[offset].high = high;
+  chip(chip_name).lines[offset].outside_level = high;
 }
 
 void FakeGpio::script_level(const std::string& chip_name, unsigned offset,
@@ -210,7 +215,7 @@ bool FakeGpio::level(const std::string& chip_name, unsigned offset) {
   if (line.output) {
     return line.high;
   }
-  bool high = line.high;
+  bool high = line.outside_level.value_or(line.bias == GpioBias::PullUp);
   for (const LevelChange& change : line.script) {
     if (change.at <= clock_.elapsed()) {
       high = change.high;
@@ -264,6 +269,15 @@ std::string joined(const std::vector<unsigned>& values) {
   std::string text;
   for (const unsigned value : values) {
     text += (text.empty() ? "" : ",") + std::to_string(value);
+  }
+  return text;
+}
+
+std::string joined(const std::vector<GpioBias>& values) {
+  std::string text;
+  for (const GpioBias bias : values) {
+    text += text.empty() ? "" : ",";
+    text += bias == GpioBias::PullUp ? "up" : bias == GpioBias::PullDown ? "down" : "as-is";
   }
   return text;
 }

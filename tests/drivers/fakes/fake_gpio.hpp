@@ -11,6 +11,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,6 +46,7 @@ struct FakeRequestRecord {
   std::vector<unsigned> offsets;
   std::vector<bool> active_low;
   std::vector<bool> initial_values;
+  std::vector<GpioBias> bias;
 };
 
 // A level change of an input at a time on the fake clock.
@@ -66,7 +68,8 @@ class FakeGpio final : public GpioChipPort {
   // From now on every set/get on the chip fails with `error` (ENODEV: unplugged).
   void fail_line_operations(const std::string& chip, int error);
 
-  // The electrical level an input reads when no script says otherwise.
+  // The electrical level the outside world drives on an input when no script
+  // says otherwise. Without one the input follows its pull resistor (low if none).
   void set_level(const std::string& chip, unsigned offset, bool high);
   // Level changes of an input at times on the clock, in order.
   void script_level(const std::string& chip, unsigned offset, std::vector<LevelChange> changes);
@@ -90,7 +93,9 @@ class FakeGpio final : public GpioChipPort {
     std::string consumer;    // of this process's request
     bool output = false;
     bool active_low = false;
-    bool high = true;  // driven, or the resting input level (pulled up)
+    bool high = false;                  // driven by this process (outputs)
+    GpioBias bias = GpioBias::AsIs;     // requested pull resistor
+    std::optional<bool> outside_level;  // what the outside world drives on an input
     std::vector<LevelChange> script;
   };
   struct Chip {
@@ -114,8 +119,9 @@ class FakeGpio final : public GpioChipPort {
   FakeClock clock_;
 };
 
-// "5,6,13"; "1,0,1" for bools.
+// "5,6,13"; "1,0,1" for bools; "up,down,as-is" for biases.
 std::string joined(const std::vector<unsigned>& values);
 std::string joined(const std::vector<bool>& values);
+std::string joined(const std::vector<GpioBias>& values);
 
 }  // namespace horizon::drivers::fakes

@@ -28,6 +28,9 @@ struct GpioLineInfo {
 
 enum class GpioDirection { Input, Output };
 
+// The chip's internal pull resistor on a line.
+enum class GpioBias { AsIs, PullUp, PullDown };
+
 // One request for a set of lines on one chip. Values are logical: with
 // active_low the kernel inverts them on the wire.
 struct GpioLineRequestConfig {
@@ -35,6 +38,7 @@ struct GpioLineRequestConfig {
   GpioDirection direction = GpioDirection::Output;
   std::vector<unsigned> offsets;
   std::vector<bool> active_low;      // one per offset
+  std::vector<GpioBias> bias;        // one per offset
   std::vector<bool> initial_values;  // one per offset, outputs only
 };
 

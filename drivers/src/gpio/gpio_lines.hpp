@@ -45,11 +45,3 @@ HardwareFault line_fault(const std::system_error& error, const std::string& chip
 std::string join_offsets(const std::vector<unsigned>& offsets);
 
 }  // namespace horizon::drivers::gpio_detail
-
-namespace horizon::drivers::gpio_detail {
-
-// The GPIO chip character devices in `dir` (gpiochip0, gpiochip1, ..., in
-// numeric order); the same for both libgpiod versions.
-std::vector<std::string> gpiochip_device_paths(const std::string& dir = "/dev");
-
-}  // namespace horizon::drivers::gpio_detail

@@ -1,11 +1,9 @@
 // The GPIO seam on libgpiod 1.x (Debian 12 "bookworm": 1.6), uAPI v1.
 #if HORIZON_GPIOD_MAJOR == 1
 
-#include <algorithm>
 #include <bitset>
 #include <gpiod.hpp>
 
-#include "gpio_lines.hpp"
 #include "horizon/drivers/gpio/gpio_port.hpp"
 
 namespace horizon::drivers {
@@ -35,17 +33,10 @@ std::bitset<32> line_flags(const GpioLineRequestConfig& config, std::size_t inde
   return flags;
 }
 
-// The lines grouped by their flags, in the order the flags first appear.
 std::vector<FlagGroup> flag_groups(const GpioLineRequestConfig& config) {
   std::vector<FlagGroup> groups;
-  for (std::size_t i = 0; i < config.offsets.size(); ++i) {
-    const std::bitset<32> flags = line_flags(config, i);
-    auto group = std::find_if(groups.begin(), groups.end(),
-                              [&](const FlagGroup& g) { return g.flags == flags; });
-    if (group == groups.end()) {
-      group = groups.insert(groups.end(), FlagGroup{flags, {}, {}});
-    }
-    group->indices.push_back(i);
+  for (std::vector<std::size_t>& indices : group_lines_by_settings(config)) {
+    groups.push_back({line_flags(config, indices.front()), std::move(indices), {}});
   }
   return groups;
 }
@@ -141,7 +132,7 @@ class Libgpiod1Chip final : public GpioChip {
 
 class Libgpiod1Port final : public GpioChipPort {
  public:
-  std::vector<std::string> chip_paths() override { return gpio_detail::gpiochip_device_paths(); }
+  std::vector<std::string> chip_paths() override { return gpiochip_device_paths(); }
   std::unique_ptr<GpioChip> open_chip(const std::string& path) override {
     return std::make_unique<Libgpiod1Chip>(path);
   }

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <gpiod.hpp>
 
-#include "gpio_lines.hpp"
 #include "horizon/drivers/gpio/gpio_port.hpp"
 
 namespace horizon::drivers {
@@ -106,7 +105,7 @@ class Libgpiod2Chip final : public GpioChip {
 
 class Libgpiod2Port final : public GpioChipPort {
  public:
-  std::vector<std::string> chip_paths() override { return gpio_detail::gpiochip_device_paths(); }
+  std::vector<std::string> chip_paths() override { return gpiochip_device_paths(); }
   std::unique_ptr<GpioChip> open_chip(const std::string& path) override {
     return std::make_unique<Libgpiod2Chip>(path);
   }

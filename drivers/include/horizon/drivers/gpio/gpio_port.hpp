@@ -9,6 +9,7 @@
 // carrying errno. The backends turn them into HardwareFaults with the chip,
 // the line and the cause, so that translation is tested against the fake.
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -72,5 +73,16 @@ class GpioChipPort {
 
 // The port on the installed libgpiod.
 std::unique_ptr<GpioChipPort> make_libgpiod_port();
+
+// Helpers of the libgpiod adapters that need no chip, so they are tested here.
+
+// The indices of the lines whose settings (polarity, bias) are equal, grouped
+// in the order they first appear: libgpiod 1.x takes one set of flags per
+// request, so it makes one request per group.
+std::vector<std::vector<std::size_t>> group_lines_by_settings(const GpioLineRequestConfig& config);
+
+// The GPIO chip character devices in `dir` (gpiochip0, gpiochip1, ...), in
+// numeric order; both libgpiod versions list chips this way.
+std::vector<std::string> gpiochip_device_paths(const std::string& dir = "/dev");
 
 }  // namespace horizon::drivers

@@ -127,11 +127,14 @@ void check_line_exists(const OpenedChip& chip, unsigned offset, const std::strin
   if (offset < chip.info.num_lines) {
     return;
   }
-  throw HardwareFault(FaultCode::DeviceNotFound,
-                      "line " + std::to_string(offset) + " of GPIO chip " +
-                          chip_summary(chip.info) + " does not exist (wanted for " + role +
-                          "): the chip has " + std::to_string(chip.info.num_lines) +
-                          " lines, offsets 0 to " + std::to_string(chip.info.num_lines - 1));
+  const unsigned count = chip.info.num_lines;
+  const std::string valid = count == 0 ? "the chip has no lines"
+                                       : "the chip has " + std::to_string(count) +
+                                             " lines, offsets 0 to " + std::to_string(count - 1);
+  throw HardwareFault(FaultCode::DeviceNotFound, "line " + std::to_string(offset) +
+                                                     " of GPIO chip " + chip_summary(chip.info) +
+                                                     " does not exist (wanted for " + role +
+                                                     "): " + valid);
 }
 
 // The first requested line another consumer holds, if any.

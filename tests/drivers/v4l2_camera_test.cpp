@@ -143,6 +143,9 @@ TEST(V4l2Camera, ExposureIsClampedToTheControlsRangeAndStepAndReportedAsApplied)
   bench.start(hd_yuyv(100000.0));  // 1000 units: above the maximum, which is off the grid
   EXPECT_EQ(bench.fake->control_value(V4L2_CID_EXPOSURE_ABSOLUTE), 498);
   EXPECT_EQ(bench.camera->settings().exposure_us, 49800.0);
+  EXPECT_NE(bench.camera->describe().find("manual exposure 49800 us (100000 us requested"),
+            std::string::npos)
+      << bench.camera->describe();
   bench.camera->configure(hd_yuyv(1234.0));  // 12.34 units -> 14 on the grid 10, 14, ...
   EXPECT_EQ(bench.fake->control_value(V4L2_CID_EXPOSURE_ABSOLUTE), 14);
   bench.fake->queue_pattern(cv::Mat1b(720, 1280, std::uint8_t{10}), Clock::now());
@@ -190,6 +193,8 @@ TEST(V4l2Camera, ACameraWithOnlyAutomaticExposureIsRefused) {
   EXPECT_FALSE(contains(bench.fake->calls, "S_CTRL EXPOSURE_AUTO=1"));
   EXPECT_FALSE(contains(bench.fake->calls, "REQBUFS 4")) << "no streaming without locked exposure";
   EXPECT_FALSE(bench.fake->streaming());
+  EXPECT_THROW(bench.camera->capture(milliseconds(10)), std::logic_error)
+      << "a camera whose configuration failed is not configured";
 }
 
 TEST(V4l2Camera, ACameraWithoutExposureControlsIsRefused) {

@@ -188,6 +188,17 @@ TEST(V4l2Capture, UnpluggedBetweenDequeueAndRequeueIsDeviceGone) {
             FaultCode::DeviceGone);
 }
 
+TEST(V4l2Capture, UnpluggedWhileHoldingABufferIsDeviceGoneAtTheRequeue) {
+  Bench bench;
+  bench.fake->queue_pattern(ramp8(), Clock::now());
+  bench.fake->unplug_after_next_dequeue = true;
+  bench.fake->calls.clear();
+  EXPECT_EQ(fault_of([&] { bench.camera->capture(milliseconds(500)); }).code(),
+            FaultCode::DeviceGone);
+  const std::vector<std::string> expected{"poll", "DQBUF", "QBUF 0"};
+  EXPECT_EQ(bench.fake->calls, expected);
+}
+
 TEST(V4l2Capture, AStartOfExposureStampIsTakenAsIs) {
   Bench bench;
   const auto stamp = Clock::time_point(std::chrono::seconds(1000) + microseconds(123456));

@@ -24,6 +24,7 @@ struct V4l2Camera::State {
   std::vector<std::uint32_t> offered;
   std::optional<NegotiatedFormat> format;
   AppliedControls controls;
+  double requested_exposure_us = 0.0;
   std::optional<TimestampSource> timestamps;  // known after the first frame
   std::unique_ptr<MmapStream> stream;
 };
@@ -88,15 +89,17 @@ void V4l2Camera::configure(const CameraSettings& settings) {
   }
   state_->stream.reset();  // the format cannot change while streaming
   state_->format.reset();
+  state_->timestamps.reset();
   Device& device = *state_->device;
-  state_->format = negotiate_format(device, state_->offered, settings);
-  if (state_->format->size_adjusted()) {
+  NegotiatedFormat format = negotiate_format(device, state_->offered, settings);
+  if (format.size_adjusted()) {
     spdlog::warn("the camera {} cannot deliver {}x{}; its driver set {}x{}", path_, settings.width,
-                 settings.height, state_->format->layout.width, state_->format->layout.height);
+                 settings.height, format.layout.width, format.layout.height);
   }
   state_->controls = lock_manual_controls(device, settings);
-  state_->timestamps.reset();
+  state_->requested_exposure_us = settings.exposure_us;
   state_->stream = std::make_unique<MmapStream>(device, buffer_count_);
+  state_->format = format;  // only a camera that streams counts as configured
 }
 
 CameraSettings V4l2Camera::settings() const {
@@ -174,6 +177,9 @@ std::string V4l2Camera::describe() const {
          << " requested; the driver set this size)";
   }
   text << ", manual exposure " << state_->controls.exposure_us << " us";
+  if (state_->controls.exposure_us != state_->requested_exposure_us) {
+    text << " (" << state_->requested_exposure_us << " us requested; the nearest it can do)";
+  }
   if (state_->controls.gain) {
     text << ", gain " << *state_->controls.gain << " (raw V4L2 units)";
   }

@@ -419,6 +419,7 @@ int FakeV4l2Device::dequeue_buffer(v4l2_buffer& buffer) {
   buffer.sequence = filled.sequence;
   buffer.field = V4L2_FIELD_NONE;
   buffer.length = static_cast<std::uint32_t>(filled.memory.size());
+  unplugged_ = unplugged_ || unplug_after_next_dequeue;
   return 0;
 }
 

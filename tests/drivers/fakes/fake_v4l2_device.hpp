@@ -57,7 +57,9 @@ class FakeV4l2Device final : public V4l2Syscalls {
   // ---- fault modes ----
   void allow_only_auto_exposure();  // EXPOSURE_AUTO menu without MANUAL
   void unplug() { unplugged_ = true; }
-  int spurious_wakeups = 0;  // polls that report POLLIN while DQBUF finds nothing
+  int spurious_wakeups = 0;
+  bool unplug_after_next_dequeue = false;  // gone while the camera holds a buffer  // polls that
+                                           // report POLLIN while DQBUF finds nothing
 
   // ---- frames ----
   void queue_frame(FakeFrame frame) { pending_.push_back(std::move(frame)); }

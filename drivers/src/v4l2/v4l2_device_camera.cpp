@@ -58,13 +58,26 @@ class Requeue {
   bool armed_ = true;
 };
 
-void warn_once_about(TimestampSource source, const std::string& path) {
-  if (source == TimestampSource::DequeueTime) {
-    spdlog::warn(
-        "the camera {} gives no CLOCK_MONOTONIC timestamps; frames are stamped with "
-        "the dequeue time minus the exposure, so raise camera.v4l2.frames_to_discard",
-        path);
+void describe_format(std::ostream& text, const NegotiatedFormat& format) {
+  text << ": " << fourcc_to_string(format.layout.fourcc) << " " << format.layout.width << "x"
+       << format.layout.height;
+  if (format.size_adjusted()) {
+    text << " (" << format.requested_width << "x" << format.requested_height
+         << " requested; the driver set this size)";
   }
+}
+
+void describe_controls(std::ostream& text, const AppliedControls& controls,
+                       double requested_exposure_us) {
+  text << ", manual exposure " << controls.exposure_us << " us";
+  if (controls.exposure_us != requested_exposure_us) {
+    text << " (" << requested_exposure_us << " us requested; the nearest it can do)";
+  }
+  if (controls.gain) {
+    text << ", gain " << *controls.gain << " (raw V4L2 units)";
+  }
+  text << (controls.white_balance_locked ? ", white balance locked"
+                                         : ", no automatic white balance");
 }
 
 }  // namespace
@@ -119,8 +132,8 @@ Frame V4l2Camera::capture(std::chrono::milliseconds timeout) {
   if (!state_ || !state_->stream) {
     throw std::logic_error("V4l2Camera::capture before configure");
   }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  const std::optional<v4l2_buffer> buffer = state_->stream->dequeue(deadline);
+  const std::optional<v4l2_buffer> buffer =
+      state_->stream->dequeue(std::chrono::steady_clock::now() + timeout);
   if (!buffer) {
     throw HardwareFault(FaultCode::FrameTimeout,
                         "the camera " + path_ + " sent no frame within " +
@@ -129,25 +142,9 @@ Frame V4l2Camera::capture(std::chrono::milliseconds timeout) {
   }
   const auto dequeued_at = std::chrono::steady_clock::now();
   Requeue requeue(*state_->stream, *buffer);
-  if ((buffer->flags & V4L2_BUF_FLAG_ERROR) != 0) {
-    throw HardwareFault(FaultCode::FrameDropped,
-                        "the camera " + path_ +
-                            " delivered a corrupted frame; if this repeats, check its USB cable "
-                            "and give it a USB port of its own");
-  }
-  GreyImage grey;
-  try {
-    grey = convert_to_grey16(state_->stream->data(*buffer), state_->format->layout);
-  } catch (const ConversionError& error) {
-    throw HardwareFault(FaultCode::FrameDropped,
-                        "the camera " + path_ + " delivered an unusable frame: " + error.what());
-  }
+  GreyImage grey = convert(*buffer);
   requeue.now();
-  const TimestampSource source = timestamp_source(buffer->flags);
-  if (state_->timestamps != source) {
-    warn_once_about(source, path_);
-    state_->timestamps = source;
-  }
+  note_timestamp_source(timestamp_source(buffer->flags));
   Frame frame;
   frame.image = std::move(grey.image);
   frame.metadata.timestamp = exposure_start(*buffer, state_->controls.exposure_us, dequeued_at);
@@ -156,6 +153,34 @@ Frame V4l2Camera::capture(std::chrono::milliseconds timeout) {
   frame.metadata.saturated_pixels = grey.saturated_pixels;
   frame.metadata.sequence = buffer->sequence;
   return frame;
+}
+
+GreyImage V4l2Camera::convert(const v4l2_buffer& buffer) const {
+  if ((buffer.flags & V4L2_BUF_FLAG_ERROR) != 0) {
+    throw HardwareFault(FaultCode::FrameDropped,
+                        "the camera " + path_ +
+                            " delivered a corrupted frame; if this repeats, check its USB cable "
+                            "and give it a USB port of its own");
+  }
+  try {
+    return convert_to_grey16(state_->stream->data(buffer), state_->format->layout);
+  } catch (const ConversionError& error) {
+    throw HardwareFault(FaultCode::FrameDropped,
+                        "the camera " + path_ + " delivered an unusable frame: " + error.what());
+  }
+}
+
+void V4l2Camera::note_timestamp_source(TimestampSource source) {
+  if (state_->timestamps == source) {
+    return;
+  }
+  if (source == TimestampSource::DequeueTime) {
+    spdlog::warn(
+        "the camera {} gives no CLOCK_MONOTONIC timestamps; frames are stamped with "
+        "the dequeue time minus the exposure, so raise camera.v4l2.frames_to_discard",
+        path_);
+  }
+  state_->timestamps = source;
 }
 
 std::string V4l2Camera::describe() const {
@@ -169,22 +194,8 @@ std::string V4l2Camera::describe() const {
   if (!state_->format) {
     return text.str() + "; offers " + format_list(state_->offered);
   }
-  const NegotiatedFormat& format = *state_->format;
-  text << ": " << fourcc_to_string(format.layout.fourcc) << " " << format.layout.width << "x"
-       << format.layout.height;
-  if (format.size_adjusted()) {
-    text << " (" << format.requested_width << "x" << format.requested_height
-         << " requested; the driver set this size)";
-  }
-  text << ", manual exposure " << state_->controls.exposure_us << " us";
-  if (state_->controls.exposure_us != state_->requested_exposure_us) {
-    text << " (" << state_->requested_exposure_us << " us requested; the nearest it can do)";
-  }
-  if (state_->controls.gain) {
-    text << ", gain " << *state_->controls.gain << " (raw V4L2 units)";
-  }
-  text << (state_->controls.white_balance_locked ? ", white balance locked"
-                                                 : ", no automatic white balance");
+  describe_format(text, *state_->format);
+  describe_controls(text, state_->controls, state_->requested_exposure_us);
   if (state_->timestamps) {
     text << ", timestamps: " << v4l2::describe(*state_->timestamps);
   }

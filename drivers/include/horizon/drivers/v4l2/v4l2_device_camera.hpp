@@ -10,16 +10,21 @@
 //              describe() and settings(); a refused pixel format is an error.
 // capture():   poll, DQBUF, convert to CV_16UC1, QBUF.
 
+#include <linux/videodev2.h>
+
 #include <chrono>
 #include <memory>
 #include <string>
 
 #include "horizon/drivers/camera.hpp"
+#include "horizon/drivers/v4l2/pixel_formats.hpp"
 #include "horizon/drivers/v4l2/syscalls.hpp"
 
 namespace horizon::drivers::v4l2 {
 
 inline constexpr int kDefaultBufferCount = 4;
+
+enum class TimestampSource;  // drivers/src/v4l2/timestamp.hpp
 
 class V4l2Camera final : public Camera {
  public:
@@ -37,6 +42,8 @@ class V4l2Camera final : public Camera {
 
  private:
   struct State;
+  GreyImage convert(const v4l2_buffer& buffer) const;  // FrameDropped when unusable
+  void note_timestamp_source(TimestampSource source);  // warns once of a fallback
   std::shared_ptr<V4l2Syscalls> calls_;
   std::string path_;
   int buffer_count_;

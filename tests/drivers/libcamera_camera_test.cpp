@@ -226,15 +226,38 @@ TEST_F(LibcameraCameraTest, ACameraWithoutAGreyFormatIsRefusedAndReleased) {
   EXPECT_EQ(state->calls.back(), "release");
 }
 
-TEST_F(LibcameraCameraTest, AnInvalidConfigurationIsRefused) {
+TEST_F(LibcameraCameraTest, ARefusedRawStreamFallsBackToTheLuma) {
   state->cameras = {fakes::fake_mono_sensor()};
-  state->cameras[0].rejects_configuration = true;
+  state->cameras[0].rejected_roles = {StreamRole::Raw};
+  auto camera = make();
+  camera->open();
+  camera->configure(settings_of(20000.0, 1.0));
+  EXPECT_THAT(
+      std::vector<std::string>(state->calls.begin() + 5, state->calls.begin() + 8),
+      ElementsAre("configure Raw R10 0x0", "configure StillCapture YUV420 0x0", "controls"));
+  EXPECT_EQ(camera->stream().pixel_format, "YUV420");
+}
+
+TEST_F(LibcameraCameraTest, ACameraThatRefusesEveryGreyConfigurationIsRefused) {
+  state->cameras = {fakes::fake_mono_sensor()};
+  state->cameras[0].rejected_roles = {StreamRole::Raw, StreamRole::StillCapture};
   auto camera = make();
   camera->open();
   const HardwareFault fault = fault_of([&] { camera->configure(settings_of(20000.0, 1.0)); });
   EXPECT_EQ(fault.code(), FaultCode::Unsupported);
-  EXPECT_THAT(fault.what(), HasSubstr("refused the configuration Raw R10 0x0"));
-  EXPECT_THAT(calls_from(state->calls.size() - 2), ElementsAre("configure Raw R10 0x0", "release"));
+  EXPECT_THAT(fault.what(), HasSubstr("accepts no grey configuration (Raw R10 0x0 refused; "
+                                      "StillCapture YUV420 0x0 refused)"));
+  EXPECT_EQ(state->calls.back(), "release");
+}
+
+TEST_F(LibcameraCameraTest, AFormatChangedToColourByValidateIsNotTaken) {
+  state->cameras = {fakes::fake_colour_sensor()};
+  state->cameras[0].forced_format = "XBGR8888";
+  auto camera = make();
+  camera->open();
+  const HardwareFault fault = fault_of([&] { camera->configure(settings_of(20000.0, 1.0)); });
+  EXPECT_EQ(fault.code(), FaultCode::Unsupported);
+  EXPECT_THAT(fault.what(), HasSubstr("StillCapture YUV420 0x0 changed to XBGR8888"));
 }
 
 TEST_F(LibcameraCameraTest, AnExposureOutsideTheSensorsRangeIsRefusedWithTheRange) {

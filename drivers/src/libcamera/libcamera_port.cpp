@@ -24,10 +24,17 @@
 #include "horizon/drivers/libcamera/still_camera_port.hpp"
 
 // 0.1 made generateConfiguration take a span of roles; 0.5 added the
-// ExposureTimeMode and AnalogueGainMode controls.
+// ExposureTimeMode and AnalogueGainMode controls (control_ids.h of the newer
+// versions also defines a LIBCAMERA_HAS_... macro for each control).
 #define HORIZON_LIBCAMERA_AT_LEAST(major, minor) \
   (LIBCAMERA_VERSION_MAJOR > (major) ||          \
    (LIBCAMERA_VERSION_MAJOR == (major) && LIBCAMERA_VERSION_MINOR >= (minor)))
+#if HORIZON_LIBCAMERA_AT_LEAST(0, 5) || \
+    defined(LIBCAMERA_HAS_LIBCAMERA_VENDOR_CONTROLS_EXPOSURE_TIME_MODE)
+#define HORIZON_LIBCAMERA_HAS_MODE_CONTROLS 1
+#else
+#define HORIZON_LIBCAMERA_HAS_MODE_CONTROLS 0
+#endif
 
 namespace horizon::drivers {
 
@@ -178,7 +185,7 @@ CameraControlSupport LibcameraStillCameraPort::controls() {
   support.exposure_time_us = range_of(map, lc::controls::EXPOSURE_TIME);
   support.analogue_gain = range_of(map, lc::controls::ANALOGUE_GAIN);
   support.ae_enable = lists(lc::controls::AE_ENABLE);
-#if HORIZON_LIBCAMERA_AT_LEAST(0, 5)
+#if HORIZON_LIBCAMERA_HAS_MODE_CONTROLS
   support.exposure_time_mode = lists(lc::controls::EXPOSURE_TIME_MODE);
   support.analogue_gain_mode = lists(lc::controls::ANALOGUE_GAIN_MODE);
 #endif
@@ -291,7 +298,7 @@ void LibcameraStillCameraPort::fill(lc::ControlList& list, const RequestControls
   if (lists(lc::controls::AE_ENABLE)) {
     list.set(lc::controls::AeEnable, controls.ae_enable);
   }
-#if HORIZON_LIBCAMERA_AT_LEAST(0, 5)
+#if HORIZON_LIBCAMERA_HAS_MODE_CONTROLS
   if (controls.set_manual_modes && lists(lc::controls::EXPOSURE_TIME_MODE)) {
     list.set(lc::controls::ExposureTimeMode, lc::controls::ExposureTimeModeManual);
   }

@@ -160,7 +160,7 @@ void LibcameraCamera::configure(const CameraSettings& settings) {
       port_->stop();
       streaming_ = false;
     }
-    apply_stream(choose_stream(settings), settings);
+    apply_stream(candidate_streams(settings), settings);
     support_ = port_->controls();  // ranges may depend on the sensor mode chosen
     check_ranges(settings);
     controls_ = controls_for(settings);
@@ -172,63 +172,77 @@ void LibcameraCamera::configure(const CameraSettings& settings) {
   }
 }
 
-StreamChoice LibcameraCamera::choose_stream(const CameraSettings& settings) {
+std::vector<StreamChoice> LibcameraCamera::candidate_streams(const CameraSettings& settings) {
   const std::optional<StreamOffer> raw = port_->offer(StreamRole::Raw);
   const std::optional<StreamOffer> still = port_->offer(StreamRole::StillCapture);
-  StreamChoice choice;
-  choice.width = settings.width;
-  choice.height = settings.height;
+  const auto choice = [&](StreamRole role, const std::string& format) {
+    return StreamChoice{role, format, settings.width, settings.height};
+  };
+  std::vector<StreamChoice> candidates;
   if (!settings.pixel_format.empty()) {
-    if (!is_supported_grey_format(settings.pixel_format) ||
-        !(offers(raw, settings.pixel_format) || offers(still, settings.pixel_format))) {
+    if (is_supported_grey_format(settings.pixel_format)) {
+      if (offers(raw, settings.pixel_format)) {
+        candidates.push_back(choice(StreamRole::Raw, settings.pixel_format));
+      }
+      if (offers(still, settings.pixel_format)) {
+        candidates.push_back(choice(StreamRole::StillCapture, settings.pixel_format));
+      }
+    }
+    if (candidates.empty()) {
       throw HardwareFault(FaultCode::Unsupported, "libcamera camera '" + camera_id_ +
                                                       "' cannot deliver " + settings.pixel_format +
                                                       " as grey; it offers raw " + formats_of(raw) +
                                                       " and still " + formats_of(still));
     }
-    choice.role = offers(raw, settings.pixel_format) ? StreamRole::Raw : StreamRole::StillCapture;
-    choice.pixel_format = settings.pixel_format;
-    return choice;
+    return candidates;
   }
   if (const auto format = first_offered(kRawPreference, raw)) {
-    choice.role = StreamRole::Raw;
-    choice.pixel_format = *format;
-  } else if (const auto luma = first_offered(kStillPreference, still)) {
-    choice.role = StreamRole::StillCapture;
-    choice.pixel_format = *luma;
-  } else {
+    candidates.push_back(choice(StreamRole::Raw, *format));
+  }
+  if (const auto luma = first_offered(kStillPreference, still)) {
+    candidates.push_back(choice(StreamRole::StillCapture, *luma));
+  }
+  if (candidates.empty()) {
     throw HardwareFault(FaultCode::Unsupported,
                         "libcamera camera '" + camera_id_ +
                             "' offers no grey format this backend reads (raw " + formats_of(raw) +
                             ", still " + formats_of(still) +
                             "); it supports mono raw R8-R16 and the luma of YUV420/NV12");
   }
-  return choice;
+  return candidates;
 }
 
-void LibcameraCamera::apply_stream(const StreamChoice& choice, const CameraSettings& settings) {
-  const AppliedStream applied = port_->configure(choice);
-  const std::string asked = std::string(stream_role_name(choice.role)) + " " + choice.pixel_format +
-                            " " + size_text(choice.width, choice.height);
-  if (applied.status == ConfigurationStatus::Invalid) {
-    throw HardwareFault(FaultCode::Unsupported,
-                        "libcamera camera '" + camera_id_ + "' refused the configuration " + asked);
+// Configures the first candidate the camera accepts in a grey format: some
+// pipelines refuse a raw stream on its own, and then the luma will do.
+void LibcameraCamera::apply_stream(const std::vector<StreamChoice>& candidates,
+                                   const CameraSettings& settings) {
+  std::string refusals;
+  for (const StreamChoice& choice : candidates) {
+    const AppliedStream applied = port_->configure(choice);
+    const std::string asked = std::string(stream_role_name(choice.role)) + " " +
+                              choice.pixel_format + " " + size_text(choice.width, choice.height);
+    if (applied.status == ConfigurationStatus::Invalid) {
+      refusals += (refusals.empty() ? "" : "; ") + asked + " refused";
+      continue;
+    }
+    if (!is_supported_grey_format(applied.pixel_format)) {
+      refusals += (refusals.empty() ? "" : "; ") + asked + " changed to " + applied.pixel_format;
+      continue;
+    }
+    if (applied.status == ConfigurationStatus::Adjusted) {
+      spdlog::warn("libcamera camera '{}' adjusted the configuration {} to {} {}", camera_id_,
+                   asked, applied.pixel_format, size_text(applied.width, applied.height));
+    }
+    stream_ = applied;
+    settings_ = settings;
+    settings_.width = applied.width;
+    settings_.height = applied.height;
+    settings_.pixel_format = applied.pixel_format;
+    return;
   }
-  if (!is_supported_grey_format(applied.pixel_format)) {
-    throw HardwareFault(FaultCode::Unsupported, "libcamera camera '" + camera_id_ +
-                                                    "' changed the configuration " + asked +
-                                                    " to " + applied.pixel_format +
-                                                    ", which this backend cannot read as grey");
-  }
-  if (applied.status == ConfigurationStatus::Adjusted) {
-    spdlog::warn("libcamera camera '{}' adjusted the configuration {} to {} {}", camera_id_, asked,
-                 applied.pixel_format, size_text(applied.width, applied.height));
-  }
-  stream_ = applied;
-  settings_ = settings;
-  settings_.width = applied.width;
-  settings_.height = applied.height;
-  settings_.pixel_format = applied.pixel_format;
+  throw HardwareFault(
+      FaultCode::Unsupported,
+      "libcamera camera '" + camera_id_ + "' accepts no grey configuration (" + refusals + ")");
 }
 
 void LibcameraCamera::check_ranges(const CameraSettings& settings) const {

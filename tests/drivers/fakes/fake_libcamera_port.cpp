@@ -117,7 +117,7 @@ class FakeStillCameraPort final : public StillCameraPort {
     const std::optional<StreamOffer>& offer =
         choice.role == StreamRole::Raw ? sensor().raw : sensor().still;
     AppliedStream applied;
-    if (!offer || sensor().rejects_configuration) {
+    if (!offer || sensor().rejected_roles.contains(choice.role)) {
       return applied;
     }
     applied.status = ConfigurationStatus::Valid;
@@ -125,6 +125,10 @@ class FakeStillCameraPort final : public StillCameraPort {
     const auto& formats = offer->pixel_formats;
     if (std::find(formats.begin(), formats.end(), choice.pixel_format) == formats.end()) {
       applied.pixel_format = offer->default_format;
+      applied.status = ConfigurationStatus::Adjusted;
+    }
+    if (!sensor().forced_format.empty() && sensor().forced_format != choice.pixel_format) {
+      applied.pixel_format = sensor().forced_format;
       applied.status = ConfigurationStatus::Adjusted;
     }
     std::pair<int, int> size{offer->default_width, offer->default_height};

@@ -28,11 +28,12 @@ struct FakeLibcameraSensor {
   std::vector<std::pair<int, int>> sizes;  // sizes validate() keeps; others snap to the first
   CameraControlSupport controls;
   bool full_range = true;
-  double line_time_us = 14.0;          // exposure is applied in whole lines, rounded down
-  double gain_step = 1.0 / 16.0;       // analogue gain in steps of this size, rounded down
-  int delay_frames = 0;                // frames after start() that still show the defaults
-  bool ignores_controls = false;       // never applies what it is asked
-  bool rejects_configuration = false;  // validate() says Invalid
+  double line_time_us = 14.0;           // exposure is applied in whole lines, rounded down
+  double gain_step = 1.0 / 16.0;        // analogue gain in steps of this size, rounded down
+  int delay_frames = 0;                 // frames after start() that still show the defaults
+  bool ignores_controls = false;        // never applies what it is asked
+  std::set<StreamRole> rejected_roles;  // validate() says Invalid for these
+  std::string forced_format;            // validate() changes every format to this one
   std::int32_t default_exposure_us = 33000;
   float default_gain = 1.0F;
   double level = 0.25;  // scene level at 20000 us and gain 1, of full scale

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "horizon/config/rig_config.hpp"
 #include "horizon/drivers/camera.hpp"
@@ -47,8 +48,8 @@ class LibcameraCamera final : public Camera {
 
  private:
   std::string pick_camera(const std::vector<std::string>& ids) const;
-  StreamChoice choose_stream(const CameraSettings& settings);
-  void apply_stream(const StreamChoice& choice, const CameraSettings& settings);
+  std::vector<StreamChoice> candidate_streams(const CameraSettings& settings);
+  void apply_stream(const std::vector<StreamChoice>& candidates, const CameraSettings& settings);
   RequestControls controls_for(const CameraSettings& settings) const;
   void check_ranges(const CameraSettings& settings) const;
   void start_streaming();

@@ -231,8 +231,10 @@ AppliedStream LibcameraStillCameraPort::configure(const StreamChoice& choice) {
     stream.size =
         lc::Size(static_cast<unsigned>(choice.width), static_cast<unsigned>(choice.height));
   }
-  // Several buffers keep the sensor streaming while one frame is converted.
-  stream.bufferCount = std::max(stream.bufferCount, 3U);
+  // A second buffer lets the sensor expose the next frame while one is
+  // converted; no more, as full-size stills come out of the Pi's scarce CMA
+  // memory (the StillCapture default there is a single buffer).
+  stream.bufferCount = std::max(stream.bufferCount, 2U);
   const lc::CameraConfiguration::Status status = config_->validate();
   if (status == lc::CameraConfiguration::Invalid) {
     return AppliedStream{};

@@ -338,6 +338,39 @@ TEST_F(LibcameraCameraTest, GainQuantisationWithinToleranceIsAccepted) {
   EXPECT_THAT(state->calls, ElementsAre("wait 1000", "queue 0"));
 }
 
+TEST_F(LibcameraCameraTest, ShortExposuresMayBeOffByAboutOneLine) {
+  state->cameras = {fakes::fake_mono_sensor()};
+  state->cameras[0].line_time_us = 45.0;  // 200 us is applied as 4 lines: 180 us, 10% short
+  auto camera = streaming(200.0, 1.0);
+  const Frame frame = camera->capture(milliseconds(1000));
+  EXPECT_EQ(frame.metadata.exposure_us, 180.0);
+  EXPECT_THAT(state->calls, ElementsAre("wait 1000", "queue 0"));
+}
+
+TEST_F(LibcameraCameraTest, AnExposureOffByMoreThanTheToleranceIsNotSettled) {
+  state->cameras = {fakes::fake_mono_sensor()};
+  state->cameras[0].line_time_us = 1500.0;  // 20000 us is applied as 19500 us: 2.5% short
+  state->cameras[0].delay_frames = 0;
+  auto camera = streaming(20000.0, 1.0);
+  const HardwareFault fault = fault_of([&] { camera->capture(milliseconds(1000)); });
+  EXPECT_EQ(fault.code(), FaultCode::ReadBackMismatch);
+  EXPECT_THAT(fault.what(), HasSubstr("exposure of 19500 us"));
+}
+
+TEST_F(LibcameraCameraTest, EveryRequeuedRequestCarriesTheSameFixedControls) {
+  state->cameras = {fakes::fake_mono_sensor()};
+  state->cameras[0].delay_frames = 3;
+  auto camera = streaming(15000.0, 4.0);
+  camera->capture(milliseconds(1000));
+  camera->capture(milliseconds(1000));
+  ASSERT_EQ(state->queued_controls.size(), 4U + 5U);
+  for (const RequestControls& controls : state->queued_controls) {
+    EXPECT_FALSE(controls.ae_enable);
+    EXPECT_EQ(controls.exposure_time_us, 15000);
+    EXPECT_EQ(controls.analogue_gain, 4.0F);
+  }
+}
+
 TEST_F(LibcameraCameraTest, SettingsThatNeverShowAreAReadBackMismatchAndCloseTheCamera) {
   state->cameras = {fakes::fake_mono_sensor()};
   state->cameras[0].ignores_controls = true;

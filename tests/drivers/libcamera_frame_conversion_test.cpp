@@ -78,6 +78,12 @@ TEST(LibcameraFrameConversion, UnpackedRawWordsAreScaledToFullScale) {
             (std::vector<std::uint16_t>{0x1234, 65535}));
 }
 
+TEST(LibcameraFrameConversion, BitsAboveTheDepthOfAWordAreIgnored) {
+  const std::vector<std::uint8_t> r10{0xFF, 0xFF, 0x01, 0xFC};
+  EXPECT_EQ(row_of(convert_to_grey16(r10, stream_of("R10", 2, 1, 4), "cam")),
+            (std::vector<std::uint16_t>{65535, 64}));
+}
+
 TEST(LibcameraFrameConversion, Csi2Packed10BitIsUnpacked) {
   // Pixels 1023, 0, 512, 3: high bytes, then the low 2 bits of each, pixel 0 lowest.
   const std::vector<std::uint8_t> plane{0xFF, 0x00, 0x80, 0x00, 0xC3};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "horizon/drivers/hardware_fault.hpp"
 
@@ -103,14 +104,26 @@ void convert_bytes(std::span<const std::uint8_t> plane, const AppliedStream& str
   }
 }
 
+// Codes of `bits` bits to 0..65535, as a table: a 12 MP frame is too many
+// pixels to round each one in floating point.
+std::vector<std::uint16_t> scale_table(int bits) {
+  std::vector<std::uint16_t> table(std::size_t{1} << bits);
+  for (std::size_t code = 0; code < table.size(); ++code) {
+    table[code] = scale_code(static_cast<unsigned>(code), bits);
+  }
+  return table;
+}
+
 void convert_words(std::span<const std::uint8_t> plane, const AppliedStream& stream, int bits,
                    cv::Mat& out) {
+  const std::vector<std::uint16_t> table = scale_table(bits);
+  const unsigned mask = (1U << bits) - 1U;  // bits above the depth are not the pixel's
   for (int y = 0; y < stream.height; ++y) {
     const std::uint8_t* src = plane.data() + static_cast<std::size_t>(y) * stream.stride;
     auto* dst = out.ptr<std::uint16_t>(y);
     for (int x = 0; x < stream.width; ++x) {
       const unsigned code = src[2 * x] | (static_cast<unsigned>(src[2 * x + 1]) << 8U);
-      dst[x] = scale_code(code, bits);
+      dst[x] = table[code & mask];
     }
   }
 }
@@ -131,11 +144,12 @@ unsigned packed_code(const std::uint8_t* row, int x, int bits) {
 
 void convert_packed(std::span<const std::uint8_t> plane, const AppliedStream& stream, int bits,
                     cv::Mat& out) {
+  const std::vector<std::uint16_t> table = scale_table(bits);
   for (int y = 0; y < stream.height; ++y) {
     const std::uint8_t* src = plane.data() + static_cast<std::size_t>(y) * stream.stride;
     auto* dst = out.ptr<std::uint16_t>(y);
     for (int x = 0; x < stream.width; ++x) {
-      dst[x] = scale_code(packed_code(src, x, bits), bits);
+      dst[x] = table[packed_code(src, x, bits)];
     }
   }
 }

@@ -131,11 +131,13 @@ RigBackends open_rig_backends(const config::RigConfig& rig, const std::string& s
     out.camera =
         opening(source, camera_device_path(rig.camera), [&] { return make_camera(rig.camera); });
   }
+  // The camera first, then the relays: a bench without its camera cannot work,
+  // so its relays are not claimed (and its lamps not touched) for nothing.
+  opening(source, camera_device_path(rig.camera),
+          [&] { open_and_configure(*out.camera, rig.camera); });
   if (!out.relays) {
     out.relays = open_relay_bank(rig, source);
   }
-  opening(source, camera_device_path(rig.camera),
-          [&] { open_and_configure(*out.camera, rig.camera); });
   out.operator_input = opening(source, "operator_input.gpio.chip",
                                [&] { return make_operator_input(rig.operator_input); });
   return out;

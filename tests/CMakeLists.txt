@@ -42,8 +42,10 @@ if(TARGET horizon_sim)
   target_link_libraries(horizon_sim_tests PRIVATE opencv_calib3d opencv_imgcodecs)
 endif()
 horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
-# The daemon's logic below the HTTP layer (issue 7).
-horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api PkgConfig::HTTPLIB)
+# The daemon's logic below the HTTP layer (issue 7); the session store's tests
+# are tests/daemon/store_*.cpp.
+horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
+                   horizon_daemon_store PkgConfig::HTTPLIB)
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
 # The pipeline measured against the simulated bench's ground truth, at the

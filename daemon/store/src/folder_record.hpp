@@ -1,0 +1,74 @@
+#pragma once
+
+// One capture folder (a session or a calibration set) as the store handles
+// it: its manifest in memory, read from and saved to disk. Sessions and
+// calibrations differ only in their manifest; image bookkeeping, recovery and
+// state changes are written once against this interface.
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/types.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "horizon/daemon/store/image_slot.hpp"
+#include "horizon/daemon/store/records.hpp"
+#include "horizon/pipeline/io/session.hpp"
+
+namespace horizon::daemon::store_detail {
+
+class FolderRecord {
+ public:
+  virtual ~FolderRecord() = default;
+
+  virtual const std::filesystem::path& folder() const = 0;
+  // "session 2026-…" / "calibration 2026-…", for messages.
+  virtual std::string name() const = 0;
+  virtual std::string state() const = 0;
+  virtual void set_state(const std::string& state, const std::optional<Failure>& failure) = 0;
+  virtual std::optional<Failure> failure() const = 0;
+  virtual cv::Size frame_size() const = 0;
+
+  // Every image the folder is meant to hold, in capture order.
+  virtual std::vector<ImageSlot> expected_slots() const = 0;
+  // The manifest's entry for `slot`, when it has one.
+  virtual std::optional<pipeline::ImageRef> recorded(const ImageSlot& slot) const = 0;
+  // Records `ref` (and extra keys such as captured_at) in the manifest.
+  virtual void record(const ImageSlot& slot, const pipeline::ImageRef& ref,
+                      const nlohmann::json& details) = 0;
+
+  // Writes the manifest atomically; throws StoreError when it is not valid.
+  virtual void save() const = 0;
+
+  MissingImages missing() const;
+  bool expects(const ImageSlot& slot) const;
+};
+
+// session.json of `folder` (pipeline's SessionManifest, unknown keys kept).
+// Throws StoreError(Unreadable) naming the problems.
+std::unique_ptr<FolderRecord> load_session_record(const std::filesystem::path& folder);
+// A record for a new session; not saved yet.
+std::unique_ptr<FolderRecord> new_session_record(const std::filesystem::path& folder,
+                                                 pipeline::SessionManifest manifest,
+                                                 bool capture_dark, cv::Size frame_size);
+// Session-only facts, from a record made by the two functions above.
+SessionInfo session_info(const FolderRecord& record);
+// Records which calibration set the session's white references come from.
+void set_session_calibration(FolderRecord& record, const nlohmann::json& block);
+pipeline::SessionManifest session_manifest(const FolderRecord& record);
+
+// calibration.json of `folder` (format "horizon-calibration/1").
+std::unique_ptr<FolderRecord> load_calibration_record(const std::filesystem::path& folder);
+std::unique_ptr<FolderRecord> new_calibration_record(const std::filesystem::path& folder,
+                                                     const std::string& id,
+                                                     const std::string& created,
+                                                     const NewCalibration& plan);
+CalibrationInfo calibration_info(const FolderRecord& record);
+void set_calibration_checks(FolderRecord& record, const nlohmann::json& checks);
+
+inline constexpr const char* kCalibrationManifestFile = "calibration.json";
+inline constexpr const char* kCalibrationFormat = "horizon-calibration/1";
+
+}  // namespace horizon::daemon::store_detail

@@ -1,0 +1,241 @@
+// The store's sessions: creation with the calibration linked in, images,
+// state changes, listing and deletion.
+
+#include <algorithm>
+
+#include "folder_record.hpp"
+#include "horizon/daemon/store/ids.hpp"
+#include "horizon/daemon/store/session_store.hpp"
+#include "horizon/daemon/store/store_error.hpp"
+#include "record_operations.hpp"
+#include "recovery.hpp"
+#include "store_files.hpp"
+
+namespace horizon::daemon {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace store_detail;
+using nlohmann::json;
+
+constexpr const char* kCalibrationDarkFile = "calibration/dark.png";
+
+std::string size_text(cv::Size size) {
+  return std::to_string(size.width) + "x" + std::to_string(size.height) + " px";
+}
+
+// The calibration must fit the session: complete, taken at the same frame
+// size, with a white reference for every lamp and the checkerboard the
+// geometry needs.
+void check_calibration_fits(const CalibrationInfo& calibration, const NewSession& request) {
+  const std::string name = "calibration " + calibration.id;
+  auto refuse = [&](const std::string& why) {
+    throw StoreError(StoreErrorCode::NoCalibration, name + " " + why + ": calibrate again");
+  };
+  if (calibration.state != kComplete)
+    refuse("is " + calibration.state + ", not complete");
+  if (calibration.frame_size != request.frame_size)
+    refuse("was taken at " + size_text(calibration.frame_size) + ", but the camera now gives " +
+           size_text(request.frame_size));
+  for (const auto& lamp : request.manifest.lamps) {
+    if (!calibration.white.contains(lamp.name))
+      refuse("has no white reference for lamp " + lamp.name);
+  }
+  if (request.manifest.geometry.checkerboard && !calibration.checkerboard)
+    refuse("has no checkerboard image");
+}
+
+// Links (or copies) the calibration's images into a session being built.
+class CalibrationLinker {
+ public:
+  CalibrationLinker(const HardLinker& linker, const CalibrationInfo& calibration,
+                    const fs::path& session)
+      : linker_(linker), calibration_(calibration), session_(session) {}
+
+  pipeline::ImageRef link(const pipeline::ImageRef& ref, const std::string& file) {
+    copied_ |= link_or_copy(linker_, calibration_.folder / ref.file, session_ / file, ref.sha256);
+    return {file, ref.sha256};
+  }
+  bool copied() const { return copied_; }
+
+ private:
+  const HardLinker& linker_;
+  const CalibrationInfo& calibration_;
+  fs::path session_;
+  bool copied_ = false;
+};
+
+void link_calibration(CalibrationLinker& linker, const CalibrationInfo& calibration,
+                      const NewSession& request, FolderRecord& record) {
+  const pipeline::SessionManifest& manifest = request.manifest;
+  const bool capture_dark = request.capture_dark;
+  for (const auto& lamp : manifest.lamps) {
+    const ImageSlot slot = ImageSlot::white(lamp.name);
+    record.record(slot, linker.link(calibration.white.at(lamp.name), slot.file()), {});
+  }
+  if (manifest.geometry.checkerboard) {
+    const ImageSlot slot = ImageSlot::checkerboard();
+    record.record(slot, linker.link(*calibration.checkerboard, slot.file()), {});
+  }
+  if (calibration.dark && !capture_dark)
+    record.record(ImageSlot::dark(), linker.link(*calibration.dark, kCalibrationDarkFile), {});
+  else if (calibration.dark)
+    linker.link(*calibration.dark, kCalibrationDarkFile);
+}
+
+json calibration_block(const CalibrationInfo& calibration, bool copied) {
+  json block{{"id", calibration.id},
+             {"created", calibration.created},
+             {"linked_by", copied ? "copy" : "hard-link"}};
+  if (calibration.dark)
+    block["dark"] = {{"file", kCalibrationDarkFile}, {"sha256", calibration.dark->sha256}};
+  return block;
+}
+
+}  // namespace
+
+std::uintmax_t SessionStore::estimate_session_bytes(cv::Size frame) const {
+  // Eight targets and a dark frame, plus the calibration's eight white
+  // references, dark frame and checkerboard in case they must be copied.
+  constexpr int kImages = 8 + 1 + 8 + 1 + 1;
+  return estimate_bytes(frame, kImages, kMapPlanes, options_.margin);
+}
+
+SessionInfo SessionStore::create_session(const NewSession& request) {
+  if (request.frame_size.empty())
+    throw StoreError(StoreErrorCode::ImageRejected, "a session needs the camera's frame size");
+  std::lock_guard lock(mutex_);
+  const auto calibration_id =
+      request.calibration_id.empty() ? current_calibration_id() : request.calibration_id;
+  if (!calibration_id)
+    throw StoreError(StoreErrorCode::NoCalibration,
+                     "no calibration set is in use: calibrate the rig first (horizon calibrate)");
+  const CalibrationInfo calibration = calibration_info(*load_calibration(*calibration_id));
+  check_calibration_fits(calibration, request);
+  require_free_space(*options_.free_space, state_dir_, estimate_session_bytes(request.frame_size),
+                     "a session");
+  const std::string id = unique_id(sessions_dir(), request.name);
+  build_folder(sessions_dir(), id, [&](const fs::path& staging) {
+    pipeline::SessionManifest manifest = request.manifest;
+    manifest.id = id;
+    manifest.created = iso_utc(options_.clock());
+    manifest.state = kCapturing;
+    auto record = new_session_record(staging, manifest, request.capture_dark, request.frame_size);
+    CalibrationLinker linker(*options_.hard_linker, calibration, staging);
+    link_calibration(linker, calibration, request, *record);
+    set_session_calibration(*record, calibration_block(calibration, linker.copied()));
+    record->save();
+  });
+  return session_info(*load_session(id));
+}
+
+}  // namespace horizon::daemon
+
+namespace horizon::daemon {
+
+pipeline::ImageRef SessionStore::write_session_image(const std::string& id, const ImageSlot& slot,
+                                                     const cv::Mat& image, const json& details) {
+  require_valid_id(id, "session");
+  const Bytes png = image.empty() ? Bytes{} : encode_png(image);  // outside the lock: slow
+  std::lock_guard lock(mutex_);
+  auto record = load_session(id);
+  check_image(*record, slot, image);
+  return store_image(*record, slot, png, details);
+}
+
+MissingImages SessionStore::missing_images(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  return load_session(id)->missing();
+}
+
+SessionInfo SessionStore::resume_session(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  auto record = load_session(id);
+  if (record->state() != kInterrupted && record->state() != kFailed)
+    throw StoreError(StoreErrorCode::WrongState,
+                     "cannot resume " + record->name() + ": it is " + record->state() +
+                         " (only interrupted or failed sessions resume)");
+  // A failure can fall between an image's rename and its manifest update too.
+  RecoveryReport ignored;
+  adopt_unrecorded_images(*record, "sessions/" + id, ignored);
+  record->set_state(kCapturing, std::nullopt);
+  record->save();
+  return session_info(*record);
+}
+
+SessionInfo SessionStore::complete_session(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  auto record = load_session(id);
+  complete(*record);
+  return session_info(*record);
+}
+
+SessionInfo SessionStore::fail_session(const std::string& id, const Failure& failure) {
+  std::lock_guard lock(mutex_);
+  auto record = load_session(id);
+  record->set_state(kFailed, failure);
+  record->save();
+  return session_info(*record);
+}
+
+SessionInfo SessionStore::interrupt_session(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  auto record = load_session(id);
+  require_state(*record, kCapturing, "interrupt");
+  record->set_state(kInterrupted, std::nullopt);
+  record->save();
+  return session_info(*record);
+}
+
+std::vector<SessionInfo> SessionStore::sessions() const {
+  std::lock_guard lock(mutex_);
+  std::vector<SessionInfo> found;
+  for (const auto& entry : fs::directory_iterator(sessions_dir())) {
+    if (!valid_id(entry.path().filename().string()) || !entry.is_directory())
+      continue;
+    try {
+      found.push_back(session_info(*load_session_record(entry.path())));
+    } catch (const StoreError&) {
+      continue;  // named by the recovery report; one bad folder must not hide the others
+    }
+  }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.created, a.id) > std::tie(b.created, b.id);
+  });
+  return found;
+}
+
+SessionInfo SessionStore::session(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  return session_info(*load_session(id));
+}
+
+pipeline::SessionManifest SessionStore::session_manifest(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  return store_detail::session_manifest(*load_session(id));
+}
+
+fs::path SessionStore::session_folder(const std::string& id) const {
+  return existing_folder(sessions_dir(), id, "session");
+}
+
+fs::path SessionStore::maps_folder(const std::string& id) const {
+  return session_folder(id) / "maps";
+}
+
+void SessionStore::delete_session(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  auto record = load_session(id);
+  if (record->state() == kCapturing)
+    throw StoreError(StoreErrorCode::WrongState,
+                     "cannot delete " + record->name() +
+                         " while it is being captured: cancel the capture first");
+  // Renamed first, so that a crash half-way through the removal leaves a
+  // hidden folder recovery finishes removing, not a half-deleted session.
+  const fs::path doomed = sessions_dir() / (std::string(kDeletingPrefix) + id);
+  rename_durably(record->folder(), doomed);
+  fs::remove_all(doomed);
+  sync_directory(sessions_dir());
+}
+
+}  // namespace horizon::daemon

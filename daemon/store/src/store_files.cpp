@@ -1,0 +1,186 @@
+#include "store_files.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+
+#include "horizon/daemon/store/store_error.hpp"
+#include "horizon/pipeline/io/atomic_file.hpp"
+#include "horizon/pipeline/io/sha256.hpp"
+
+namespace horizon::daemon::store_detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void io_failure(const std::string& what, const fs::path& path, int error) {
+  const bool full = error == ENOSPC || error == EDQUOT;
+  throw StoreError(full ? StoreErrorCode::DiskFull : StoreErrorCode::Io,
+                   what + " " + path.string() + ": " + std::generic_category().message(error));
+}
+
+std::string abbreviated(const std::string& sha256) {
+  return sha256.substr(0, 12) + "...";
+}
+
+// Hard links are refused across file systems (EXDEV), on file systems without
+// them (EPERM, ENOTSUP) and past the link-count limit (EMLINK): a copy does.
+bool copy_would_do(const std::error_code& error) {
+  const int value = error.value();
+  return value == EXDEV || value == EPERM || value == EMLINK || value == ENOTSUP ||
+         value == EOPNOTSUPP;
+}
+
+}  // namespace
+
+void sync_directory(const fs::path& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0)
+    io_failure("cannot open the folder", folder, errno);
+  const int status = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (status != 0)
+    io_failure("cannot fsync the folder", folder, error);
+}
+
+void create_directories_durably(const fs::path& folder) {
+  std::error_code error;
+  if (fs::is_directory(folder, error))
+    return;
+  const fs::path parent = folder.parent_path();
+  if (!parent.empty())
+    create_directories_durably(parent);
+  if (!fs::create_directory(folder, error) && error)
+    io_failure("cannot create the folder", folder, error.value());
+  sync_directory(parent.empty() ? fs::path(".") : parent);
+}
+
+void rename_durably(const fs::path& from, const fs::path& to) {
+  std::error_code error;
+  fs::rename(from, to, error);
+  if (error)
+    io_failure("cannot rename " + from.string() + " to", to, error.value());
+  sync_directory(to.parent_path());
+  if (from.parent_path() != to.parent_path())
+    sync_directory(from.parent_path());
+}
+
+void with_write_errors(const std::string& what, const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const std::system_error& error) {
+    const int value = error.code().value();
+    const bool full =
+        error.code().category() == std::generic_category() && (value == ENOSPC || value == EDQUOT);
+    throw StoreError(full ? StoreErrorCode::DiskFull : StoreErrorCode::Io,
+                     "cannot store " + what + ": " + error.what() +
+                         (full ? " (the disk is full: free some space)" : ""));
+  }
+}
+
+Bytes encode_png(const cv::Mat& image) {
+  Bytes bytes;
+  const std::vector<int> settings{cv::IMWRITE_PNG_COMPRESSION, 6};
+  if (!cv::imencode(".png", image, bytes, settings))
+    throw StoreError(StoreErrorCode::ImageRejected, "OpenCV could not encode the image as PNG");
+  return bytes;
+}
+
+Bytes read_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    io_failure("cannot open", file, errno);
+  Bytes bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad())
+    io_failure("cannot read", file, errno);
+  return bytes;
+}
+
+pipeline::ImageRef put_image(const fs::path& folder, const std::string& file, const Bytes& png,
+                             const std::optional<pipeline::ImageRef>& recorded,
+                             const std::string& what) {
+  const std::string sha256 = pipeline::sha256_hex(png);
+  const fs::path path = folder / file;
+  if (recorded && recorded->sha256 == sha256)
+    return *recorded;  // a retry of a write that was recorded
+  if (recorded)
+    throw StoreError(StoreErrorCode::ImageExists,
+                     what + " is already stored (sha256 " + abbreviated(recorded->sha256) +
+                         "); a different image (sha256 " + abbreviated(sha256) +
+                         ") is refused so that the first capture is never lost");
+  std::error_code error;
+  if (fs::exists(path, error)) {
+    const std::string on_disk = pipeline::sha256_file(path);
+    if (on_disk == sha256)
+      return {file, sha256};  // a retry of a write that reached the disk
+    throw StoreError(StoreErrorCode::ImageExists,
+                     what + ": " + path.string() + " exists with other bytes (sha256 " +
+                         abbreviated(on_disk) + "); it is kept and the new image refused");
+  }
+  with_write_errors(what, [&] {
+    create_directories_durably(path.parent_path());
+    pipeline::write_file_atomically(path, png);
+  });
+  return {file, sha256};
+}
+
+bool link_or_copy(const HardLinker& linker, const fs::path& from, const fs::path& to,
+                  const std::string& sha256) {
+  const Bytes bytes = read_file(from);
+  if (pipeline::sha256_hex(bytes) != sha256)
+    throw StoreError(StoreErrorCode::Unreadable,
+                     from.string() + " no longer holds the image its manifest records (sha256 " +
+                         abbreviated(sha256) +
+                         "); the calibration set is damaged: calibrate again");
+  create_directories_durably(to.parent_path());
+  const std::error_code error = linker.hard_link(from, to);
+  if (!error) {
+    sync_directory(to.parent_path());
+    return false;
+  }
+  if (!copy_would_do(error))
+    io_failure("cannot link " + from.string() + " as", to, error.value());
+  with_write_errors("a copy of " + from.string(),
+                    [&] { pipeline::write_file_atomically(to, bytes); });
+  return true;
+}
+
+fs::path move_aside(const fs::path& file) {
+  fs::path aside = file.string() + ".orphan";
+  std::error_code error;
+  for (int n = 2; fs::exists(aside, error); ++n)
+    aside = file.string() + ".orphan-" + std::to_string(n);
+  rename_durably(file, aside);
+  return aside;
+}
+
+bool is_leftover_temporary(const fs::path& file) {
+  // The name pipeline/src/io/atomic_file.cpp gives its temporary files.
+  static const std::regex kTemporary(R"(\..+\.tmp-[0-9]+-[0-9]+)");
+  return std::regex_match(file.filename().string(), kTemporary);
+}
+
+std::optional<std::string> image_file_problem(const fs::path& file, cv::Size size) {
+  cv::Mat image;
+  try {
+    image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  if (image.empty())
+    return "it cannot be decoded as an image (truncated or corrupt)";
+  if (image.channels() != 1 || (image.depth() != CV_8U && image.depth() != CV_16U))
+    return "it is not an 8- or 16-bit greyscale image";
+  if (!size.empty() && image.size() != size)
+    return "it is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+           " px, the session's images are " + std::to_string(size.width) + "x" +
+           std::to_string(size.height) + " px";
+  return std::nullopt;
+}
+
+}  // namespace horizon::daemon::store_detail

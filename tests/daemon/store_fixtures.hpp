@@ -1,0 +1,87 @@
+#pragma once
+
+// Shared fixtures of the session store's tests: a scratch state directory,
+// fakes for the store's file-system seams, a fixed clock, small images and a
+// ready calibration set.
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <system_error>
+
+#include "horizon/daemon/store/session_store.hpp"
+
+namespace horizon::daemon::testing {
+
+inline const cv::Size kFrame{16, 12};
+
+// A fresh folder under the system temp dir, removed with its contents.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Says whatever free space the test sets, and remembers where it was asked.
+class FakeFreeSpace final : public FreeSpaceProbe {
+ public:
+  explicit FakeFreeSpace(std::uintmax_t bytes) : bytes_(bytes) {}
+  std::uintmax_t available_bytes(const std::filesystem::path& folder) const override {
+    asked_ = folder;
+    return bytes_;
+  }
+  void set(std::uintmax_t bytes) { bytes_ = bytes; }
+  const std::filesystem::path& asked() const { return asked_; }
+
+ private:
+  std::uintmax_t bytes_;
+  mutable std::filesystem::path asked_;
+};
+
+// link(2) for real, unless told to fail the way another file system would.
+class FakeHardLinker final : public HardLinker {
+ public:
+  std::error_code hard_link(const std::filesystem::path& existing,
+                            const std::filesystem::path& link) const override;
+  std::error_code fail_with;  // empty: link for real
+  mutable int calls = 0;
+};
+
+struct Fakes {
+  std::shared_ptr<FakeFreeSpace> space = std::make_shared<FakeFreeSpace>(1'000'000'000'000);
+  std::shared_ptr<FakeHardLinker> links = std::make_shared<FakeHardLinker>();
+  std::chrono::system_clock::time_point now =
+      std::chrono::sys_days{std::chrono::year{2026} / 12 / 14} + std::chrono::hours{10} +
+      std::chrono::minutes{31} + std::chrono::seconds{7};
+
+  StoreOptions options();
+};
+
+// A 16-bit ramp with an offset, so that no two images are alike.
+cv::Mat frame(int offset);
+
+// A complete calibration set of kFrame images (white per lamp, dark,
+// checkerboard), made current.
+CalibrationInfo make_calibration(SessionStore& store);
+
+// A request for a session of the eight standard lamps with checkerboard geometry.
+NewSession session_request(const std::string& name = "small-objects");
+
+// sha256 of every regular file under `folder`, by relative path.
+std::map<std::string, std::string> file_hashes(const std::filesystem::path& folder);
+
+nlohmann::json read_json(const std::filesystem::path& file);
+void write_json(const std::filesystem::path& file, const nlohmann::json& document);
+std::string read_text(const std::filesystem::path& file);
+void write_text(const std::filesystem::path& file, const std::string& text);
+
+}  // namespace horizon::daemon::testing

@@ -1,5 +1,6 @@
 #include "store_fixtures.hpp"
 
+#include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "horizon/daemon/store/store_error.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 
@@ -92,6 +94,16 @@ std::map<std::string, std::string> file_hashes(const fs::path& folder) {
           pipeline::sha256_file(entry.path());
   }
   return hashes;
+}
+
+std::string error_message(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const StoreError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no StoreError was thrown";
+  return "";
 }
 
 std::string read_text(const fs::path& file) {

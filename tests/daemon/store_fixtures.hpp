@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -78,6 +79,9 @@ NewSession session_request(const std::string& name = "small-objects");
 
 // sha256 of every regular file under `folder`, by relative path.
 std::map<std::string, std::string> file_hashes(const std::filesystem::path& folder);
+
+// The message of the StoreError `action` throws (a test failure when none is thrown).
+std::string error_message(const std::function<void()>& action);
 
 nlohmann::json read_json(const std::filesystem::path& file);
 void write_json(const std::filesystem::path& file, const nlohmann::json& document);

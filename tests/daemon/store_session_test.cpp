@@ -34,16 +34,6 @@ StoreErrorCode code_of(const std::function<void()>& action) {
   return StoreErrorCode::Io;
 }
 
-std::string error_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const StoreError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no StoreError was thrown";
-  return "";
-}
-
 ino_t inode(const fs::path& file) {
   struct stat status {};
   EXPECT_EQ(::stat(file.c_str(), &status), 0) << file;
@@ -112,7 +102,7 @@ TEST_F(StoreSession, CopiesTheCalibrationWhenHardLinksFail) {
 
 TEST_F(StoreSession, OtherLinkErrorsFailTheCreationAndLeaveNoFolder) {
   fakes_.links->fail_with = std::make_error_code(std::errc::permission_denied);
-  EXPECT_THAT(error_of([&] { create(); }), HasSubstr("cannot link"));
+  EXPECT_THAT(error_message([&] { create(); }), HasSubstr("cannot link"));
   EXPECT_THAT(store_->sessions(), IsEmpty());
   EXPECT_TRUE(fs::is_empty(dir_.path() / "sessions"));
 }
@@ -122,7 +112,7 @@ TEST_F(StoreSession, ADamagedCalibrationImageIsRefusedNotLinked) {
   const fs::path white = calibration_.folder / "white/E.png";
   fs::remove(white);
   write_text(white, "not the image");
-  EXPECT_THAT(error_of([&] { create(); }), HasSubstr("the calibration set is damaged"));
+  EXPECT_THAT(error_message([&] { create(); }), HasSubstr("the calibration set is damaged"));
   EXPECT_TRUE(fs::is_empty(dir_.path() / "sessions"));
 }
 
@@ -183,7 +173,7 @@ TEST_F(StoreSession, ADifferentImageIsNeverWrittenOverAStoredOne) {
   store_->write_session_image(id, ImageSlot::target("N"), frame(1000));
   const auto before = file_hashes(folder(id));
   const std::string message =
-      error_of([&] { store_->write_session_image(id, ImageSlot::target("N"), frame(2000)); });
+      error_message([&] { store_->write_session_image(id, ImageSlot::target("N"), frame(2000)); });
   EXPECT_THAT(message, HasSubstr("target/N.png of session " + id + " is already stored"));
   EXPECT_EQ(code_of([&] { store_->write_session_image(id, ImageSlot::target("N"), frame(2000)); }),
             StoreErrorCode::ImageExists);
@@ -262,7 +252,7 @@ TEST_F(StoreSession, ResumeCapturesOnlyTheMissingLampsAndKeepsTheRest) {
 TEST_F(StoreSession, CompletingASessionThatLacksImagesIsRefused) {
   const std::string id = create();
   store_->write_session_image(id, ImageSlot::target("N"), frame(1));
-  const std::string message = error_of([&] { store_->complete_session(id); });
+  const std::string message = error_message([&] { store_->complete_session(id); });
   EXPECT_THAT(message, HasSubstr("lacks target images of lamps NE, E, SE, S, SW, W and NW and "
                                  "the dark frame"));
   EXPECT_EQ(manifest(id)["state"], "capturing");
@@ -307,7 +297,7 @@ TEST_F(StoreSession, UnknownKeysAreKeptWhenSessionJsonIsRewritten) {
 
 TEST_F(StoreSession, ASessionBeingCapturedCannotBeDeleted) {
   const std::string id = create();
-  EXPECT_THAT(error_of([&] { store_->delete_session(id); }),
+  EXPECT_THAT(error_message([&] { store_->delete_session(id); }),
               HasSubstr("while it is being captured"));
   EXPECT_TRUE(fs::exists(folder(id) / "session.json"));
   store_->interrupt_session(id);
@@ -340,7 +330,7 @@ TEST_F(StoreSession, ListsSessionsNewestFirstWithUniqueIds) {
 TEST_F(StoreSession, NeedsACompleteCalibrationOfTheSameFrameSize) {
   NewSession request = session_request();
   request.frame_size = kFrame + kFrame;
-  EXPECT_THAT(error_of([&] { create(request); }),
+  EXPECT_THAT(error_message([&] { create(request); }),
               HasSubstr("was taken at 16x12 px, but the camera now gives 32x24 px"));
   request = session_request();
   request.calibration_id = "2020-01-01T000000";

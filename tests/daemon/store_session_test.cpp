@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <thread>
+
 #include "horizon/daemon/store/session_store.hpp"
 #include "horizon/daemon/store/store_error.hpp"
 #include "horizon/pipeline/io/directions.hpp"
@@ -337,6 +339,27 @@ TEST_F(StoreSession, NeedsACompleteCalibrationOfTheSameFrameSize) {
   EXPECT_EQ(code_of([&] { create(request); }), StoreErrorCode::NotFound);
   request.calibration_id = "../sessions";
   EXPECT_EQ(code_of([&] { create(request); }), StoreErrorCode::InvalidId);
+}
+
+TEST_F(StoreSession, ImagesWrittenFromSeveralThreadsAreAllRecorded) {
+  const std::string id = create();
+  std::vector<std::thread> writers;
+  for (std::size_t i = 0; i < kLamps.size(); ++i) {
+    writers.emplace_back([&, i] {
+      store_->write_session_image(id, ImageSlot::target(kLamps[i]), frame(static_cast<int>(i)));
+    });
+  }
+  std::thread lister([&] {
+    for (int n = 0; n < 20; ++n)
+      EXPECT_EQ(store_->sessions().size(), 1u);
+  });
+  for (auto& writer : writers)
+    writer.join();
+  lister.join();
+  EXPECT_EQ(manifest(id)["images"]["target"].size(), 8u);
+  for (const auto& lamp : kLamps)
+    EXPECT_EQ(manifest(id)["images"]["target"][lamp]["sha256"],
+              pipeline::sha256_file(folder(id) / "target" / (lamp + ".png")));
 }
 
 TEST(StoreSessionWithoutCalibration, IsRefusedWithAClearMessage) {

@@ -8,9 +8,7 @@
 //             "dark": {...}, "checkerboard": {...}},
 //  "checks": {...}, "details": {...}}
 
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "folder_record.hpp"
 #include "horizon/daemon/store/ids.hpp"
@@ -222,20 +220,11 @@ void CalibrationRecord::save() const {
   });
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw StoreError(StoreErrorCode::Unreadable, "cannot open " + file.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
 std::unique_ptr<FolderRecord> load_calibration_record(const fs::path& folder) {
   const fs::path file = folder / kCalibrationManifestFile;
-  json document = json::parse(read_text(file), nullptr, false);
+  json document = json::parse(read_manifest_text(file), nullptr, false);
   Problems problems;
   if (document.is_discarded())
     problems.add("not valid JSON");

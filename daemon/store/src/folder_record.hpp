@@ -5,12 +5,15 @@
 // calibrations differ only in their manifest; image bookkeeping, recovery and
 // state changes are written once against this interface.
 
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/types.hpp>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "horizon/daemon/store/image_slot.hpp"
@@ -45,6 +48,22 @@ class FolderRecord {
   MissingImages missing() const;
   bool expects(const ImageSlot& slot) const;
 };
+
+using RecordLoader = std::function<std::unique_ptr<FolderRecord>(const std::filesystem::path&)>;
+
+// The records of every folder under `parent` named by a valid id; one whose
+// manifest cannot be read is skipped (the recovery report names it), so a bad
+// folder never hides the others.
+std::vector<std::unique_ptr<FolderRecord>> load_readable_records(
+    const std::filesystem::path& parent, const RecordLoader& load);
+
+// Newest first, by creation time and then id.
+template <typename Info>
+void sort_newest_first(std::vector<Info>& infos) {
+  std::sort(infos.begin(), infos.end(), [](const Info& a, const Info& b) {
+    return std::tie(a.created, a.id) > std::tie(b.created, b.id);
+  });
+}
 
 // session.json of `folder` (pipeline's SessionManifest, unknown keys kept).
 // Throws StoreError(Unreadable) naming the problems.

@@ -1,9 +1,6 @@
 // A session folder's record: pipeline's SessionManifest, with the store's own
 // keys ("plan", "failure", "calibration") kept in its extra JSON.
 
-#include <fstream>
-#include <sstream>
-
 #include "folder_record.hpp"
 #include "horizon/daemon/store/store_error.hpp"
 #include "horizon/pipeline/io/format_error.hpp"
@@ -15,15 +12,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using pipeline::ImageRef;
-
-std::string manifest_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw StoreError(StoreErrorCode::Unreadable, "cannot open " + file.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 json without_ref_keys(json details) {
   if (!details.is_object())
@@ -167,7 +155,7 @@ void SessionRecord::save() const {
 }  // namespace
 
 std::unique_ptr<FolderRecord> load_session_record(const fs::path& folder) {
-  const std::string text = manifest_text(folder / pipeline::kSessionManifestFile);
+  const std::string text = read_manifest_text(folder / pipeline::kSessionManifestFile);
   try {
     return std::make_unique<SessionRecord>(folder, pipeline::parse_session_manifest(text));
   } catch (const pipeline::FormatError& error) {

@@ -98,13 +98,14 @@ std::unique_ptr<FolderRecord> SessionStore::load_session(const std::string& id) 
 }
 
 // Two captures started within the same second get -2, -3, ...
-std::string SessionStore::unique_id(const fs::path& parent, const std::string& name) const {
-  const std::string base = make_id(options_.clock(), name);
+std::string SessionStore::unique_id(const fs::path& parent, const std::string& name,
+                                    std::chrono::system_clock::time_point when) const {
+  const std::string base = make_id(when, name);
   std::string id = base;
   std::error_code error;
   for (int n = 2; fs::exists(parent / id, error); ++n)
     id = base + "-" + std::to_string(n);
-  require_valid_id(id, "session");
+  require_valid_id(id, "new");  // the suffix can push a long name past the limit
   return id;
 }
 
@@ -116,9 +117,10 @@ CalibrationInfo SessionStore::create_calibration(const NewCalibration& request) 
   std::lock_guard lock(mutex_);
   require_free_space(*options_.free_space, state_dir_, calibration_bytes(request, options_.margin),
                      "a calibration");
-  const std::string id = unique_id(calibrations_dir(), request.name);
+  const auto now = options_.clock();
+  const std::string id = unique_id(calibrations_dir(), request.name, now);
   build_folder(calibrations_dir(), id, [&](const fs::path& staging) {
-    new_calibration_record(staging, id, iso_utc(options_.clock()), request)->save();
+    new_calibration_record(staging, id, iso_utc(now), request)->save();
   });
   return with_current(calibration_info(*load_calibration(id)));
 }
@@ -157,19 +159,9 @@ CalibrationInfo SessionStore::fail_calibration(const std::string& id, const Fail
 std::vector<CalibrationInfo> SessionStore::calibrations() const {
   std::lock_guard lock(mutex_);
   std::vector<CalibrationInfo> found;
-  for (const auto& entry : fs::directory_iterator(calibrations_dir())) {
-    const std::string id = entry.path().filename().string();
-    if (!valid_id(id) || !entry.is_directory())
-      continue;
-    try {
-      found.push_back(with_current(calibration_info(*load_calibration_record(entry.path()))));
-    } catch (const StoreError&) {
-      continue;  // named by the recovery report; one bad folder must not hide the others
-    }
-  }
-  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
-    return std::tie(a.created, a.id) > std::tie(b.created, b.id);
-  });
+  for (const auto& record : load_readable_records(calibrations_dir(), &load_calibration_record))
+    found.push_back(with_current(calibration_info(*record)));
+  sort_newest_first(found);
   return found;
 }
 

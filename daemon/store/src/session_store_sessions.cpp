@@ -114,11 +114,12 @@ SessionInfo SessionStore::create_session(const NewSession& request) {
   check_calibration_fits(calibration, request);
   require_free_space(*options_.free_space, state_dir_, estimate_session_bytes(request.frame_size),
                      "a session");
-  const std::string id = unique_id(sessions_dir(), request.name);
+  const auto now = options_.clock();
+  const std::string id = unique_id(sessions_dir(), request.name, now);
   build_folder(sessions_dir(), id, [&](const fs::path& staging) {
     pipeline::SessionManifest manifest = request.manifest;
     manifest.id = id;
-    manifest.created = iso_utc(options_.clock());
+    manifest.created = iso_utc(now);
     manifest.state = kCapturing;
     auto record = new_session_record(staging, manifest, request.capture_dark, request.frame_size);
     CalibrationLinker linker(*options_.hard_linker, calibration, staging);
@@ -190,18 +191,9 @@ SessionInfo SessionStore::interrupt_session(const std::string& id) {
 std::vector<SessionInfo> SessionStore::sessions() const {
   std::lock_guard lock(mutex_);
   std::vector<SessionInfo> found;
-  for (const auto& entry : fs::directory_iterator(sessions_dir())) {
-    if (!valid_id(entry.path().filename().string()) || !entry.is_directory())
-      continue;
-    try {
-      found.push_back(session_info(*load_session_record(entry.path())));
-    } catch (const StoreError&) {
-      continue;  // named by the recovery report; one bad folder must not hide the others
-    }
-  }
-  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
-    return std::tie(a.created, a.id) > std::tie(b.created, b.id);
-  });
+  for (const auto& record : load_readable_records(sessions_dir(), &load_session_record))
+    found.push_back(session_info(*record));
+  sort_newest_first(found);
   return found;
 }
 

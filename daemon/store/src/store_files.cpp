@@ -7,6 +7,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
+#include <sstream>
 
 #include "horizon/daemon/store/store_error.hpp"
 #include "horizon/pipeline/io/atomic_file.hpp"
@@ -99,6 +100,15 @@ Bytes read_file(const fs::path& file) {
   if (in.bad())
     io_failure("cannot read", file, errno);
   return bytes;
+}
+
+std::string read_manifest_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw StoreError(StoreErrorCode::Unreadable, "cannot open " + file.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 pipeline::ImageRef put_image(const fs::path& folder, const std::string& file, const Bytes& png,

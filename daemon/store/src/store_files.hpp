@@ -35,6 +35,8 @@ void with_write_errors(const std::string& what, const std::function<void()>& wri
 Bytes encode_png(const cv::Mat& image);
 
 Bytes read_file(const std::filesystem::path& file);
+// A manifest's text; StoreError(Unreadable) when it cannot be opened.
+std::string read_manifest_text(const std::filesystem::path& file);
 
 // Stores `png` at folder/file, creating its sub-folder, atomically.
 // An image is never replaced: when `recorded` (the manifest's entry) or a file

@@ -137,7 +137,8 @@ class SessionStore {
                                         const char* kind) const;
   std::unique_ptr<store_detail::FolderRecord> load_calibration(const std::string& id) const;
   std::unique_ptr<store_detail::FolderRecord> load_session(const std::string& id) const;
-  std::string unique_id(const std::filesystem::path& parent, const std::string& name) const;
+  std::string unique_id(const std::filesystem::path& parent, const std::string& name,
+                        std::chrono::system_clock::time_point when) const;
   std::optional<std::string> current_calibration_id() const;
   CalibrationInfo with_current(CalibrationInfo info) const;
 

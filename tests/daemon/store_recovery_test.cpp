@@ -117,7 +117,7 @@ TEST_F(StoreRecovery, AnImageOfAnotherSizeIsMovedAsideToo) {
   reopen();
   ASSERT_THAT(store_->recovery().orphaned_images, SizeIs(1));
   EXPECT_THAT(store_->recovery().orphaned_images[0],
-              HasSubstr("S.png.orphan-2 (it is 5x5 px, the session's images are 16x12 px)"));
+              HasSubstr("S.png.orphan-2 (it is 5x5 px, the capture's frames are 16x12 px)"));
   EXPECT_EQ(read_text(folder(capturing_) / "target/S.png.orphan"), "an older orphan");
   EXPECT_TRUE(fs::exists(folder(capturing_) / "target/S.png.orphan-2"));
 }

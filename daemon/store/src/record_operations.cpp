@@ -4,15 +4,8 @@
 #include "horizon/pipeline/io/sha256.hpp"
 
 namespace horizon::daemon::store_detail {
-namespace {
 
 namespace fs = std::filesystem;
-
-std::string size_text(cv::Size size) {
-  return std::to_string(size.width) + "x" + std::to_string(size.height) + " px";
-}
-
-}  // namespace
 
 void check_image(const FolderRecord& record, const ImageSlot& slot, const cv::Mat& image) {
   const std::string what = slot.description() + " of " + record.name();

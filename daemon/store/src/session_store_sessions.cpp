@@ -20,10 +20,6 @@ using nlohmann::json;
 
 constexpr const char* kCalibrationDarkFile = "calibration/dark.png";
 
-std::string size_text(cv::Size size) {
-  return std::to_string(size.width) + "x" + std::to_string(size.height) + " px";
-}
-
 // The calibration must fit the session: complete, taken at the same frame
 // size, with a white reference for every lamp and the checkerboard the
 // geometry needs.

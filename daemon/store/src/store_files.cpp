@@ -175,6 +175,10 @@ bool is_leftover_temporary(const fs::path& file) {
   return std::regex_match(file.filename().string(), kTemporary);
 }
 
+std::string size_text(cv::Size size) {
+  return std::to_string(size.width) + "x" + std::to_string(size.height) + " px";
+}
+
 std::optional<std::string> image_file_problem(const fs::path& file, cv::Size size) {
   cv::Mat image;
   try {
@@ -187,9 +191,7 @@ std::optional<std::string> image_file_problem(const fs::path& file, cv::Size siz
   if (image.channels() != 1 || (image.depth() != CV_8U && image.depth() != CV_16U))
     return "it is not an 8- or 16-bit greyscale image";
   if (!size.empty() && image.size() != size)
-    return "it is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-           " px, the session's images are " + std::to_string(size.width) + "x" +
-           std::to_string(size.height) + " px";
+    return "it is " + size_text(image.size()) + ", the capture's frames are " + size_text(size);
   return std::nullopt;
 }
 

@@ -62,6 +62,9 @@ std::filesystem::path move_aside(const std::filesystem::path& file);
 // when the process died between creating and renaming it.
 bool is_leftover_temporary(const std::filesystem::path& file);
 
+// "16x12 px", for messages.
+std::string size_text(cv::Size size);
+
 // The image in `file` decodes as an 8- or 16-bit greyscale PNG or TIFF of
 // `size` (any size when `size` is empty); why not otherwise.
 std::optional<std::string> image_file_problem(const std::filesystem::path& file, cv::Size size);

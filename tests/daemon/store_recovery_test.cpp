@@ -148,6 +148,16 @@ TEST_F(StoreRecovery, AnUnreadableManifestIsReportedAndLeftAsItIs) {
   EXPECT_EQ(store_->session(complete_).state, "complete");
 }
 
+TEST_F(StoreRecovery, AManifestWhoseIdIsNotItsFoldersNameIsUnreadable) {
+  fs::rename(folder(cancelled_), folder("renamed"));
+  reopen();
+  ASSERT_THAT(store_->recovery().unreadable, SizeIs(1));
+  EXPECT_THAT(
+      store_->recovery().unreadable[0],
+      HasSubstr("says its id is \"" + cancelled_ + "\", but its folder is named \"renamed\""));
+  EXPECT_EQ(store_->sessions().size(), 2u);
+}
+
 TEST_F(StoreRecovery, ACalibrationBeingCapturedIsInterruptedWithItsImagesAdopted) {
   reopen();
   NewCalibration request;

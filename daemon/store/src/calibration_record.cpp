@@ -31,6 +31,7 @@ const std::set<std::string> kStates{kCapturing, kInterrupted, kComplete, kFailed
 class Problems {
  public:
   void add(const std::string& problem) { problems_.push_back(problem); }
+  bool empty() const { return problems_.empty(); }
   void throw_if_any(const fs::path& file) const {
     if (problems_.empty())
       return;
@@ -230,6 +231,9 @@ std::unique_ptr<FolderRecord> load_calibration_record(const fs::path& folder) {
     problems.add("not valid JSON");
   else
     check_document(document, problems);
+  if (problems.empty() && document["id"] != folder.filename().string())
+    problems.add("its id is " + document["id"].dump() + ", but its folder is named \"" +
+                 folder.filename().string() + "\": rename one to match the other");
   problems.throw_if_any(file);
   return std::make_unique<CalibrationRecord>(folder, std::move(document));
 }

@@ -157,7 +157,14 @@ void SessionRecord::save() const {
 std::unique_ptr<FolderRecord> load_session_record(const fs::path& folder) {
   const std::string text = read_manifest_text(folder / pipeline::kSessionManifestFile);
   try {
-    return std::make_unique<SessionRecord>(folder, pipeline::parse_session_manifest(text));
+    pipeline::SessionManifest manifest = pipeline::parse_session_manifest(text);
+    // The API finds a session by its folder's name, so the two must agree.
+    if (manifest.id != folder.filename().string())
+      throw StoreError(StoreErrorCode::Unreadable,
+                       (folder / pipeline::kSessionManifestFile).string() + " says its id is \"" +
+                           manifest.id + "\", but its folder is named \"" +
+                           folder.filename().string() + "\": rename one to match the other");
+    return std::make_unique<SessionRecord>(folder, std::move(manifest));
   } catch (const pipeline::FormatError& error) {
     throw StoreError(
         StoreErrorCode::Unreadable,

@@ -12,12 +12,14 @@
 #include <opencv2/core.hpp>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "horizon/daemon/store/session_store.hpp"
 
 namespace horizon::daemon::testing {
 
 inline const cv::Size kFrame{16, 12};
+inline const std::vector<std::string> kLamps{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
 
 // A fresh folder under the system temp dir, removed with its contents.
 class TempDir {

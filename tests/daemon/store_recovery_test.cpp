@@ -22,8 +22,6 @@ using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::SizeIs;
 
-const std::vector<std::string> kLamps{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
-
 // A state directory as a crash leaves it: a complete session, an interrupted
 // one, and one still `capturing` with its first four targets.
 class StoreRecovery : public ::testing::Test {

@@ -24,8 +24,6 @@ using ::testing::ElementsAreArray;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 
-const std::vector<std::string> kLamps{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
-
 StoreErrorCode code_of(const std::function<void()>& action) {
   try {
     action();

@@ -224,6 +224,11 @@ TEST_F(StoreSession, ResumeCapturesOnlyTheMissingLampsAndKeepsTheRest) {
     store_->write_session_image(id, ImageSlot::target(lamp), frame(std::string(lamp).size() * 90));
   const auto first_four = file_hashes(folder(id) / "target");
   EXPECT_EQ(store_->interrupt_session(id).state, "interrupted");
+  // Half a capture is still a sound folder that the pipeline's tools can read.
+  const pipeline::Session half =
+      pipeline::read_session(folder(id), pipeline::ReadSessionOptions{.allow_incomplete = true});
+  EXPECT_EQ(half.images.target.size(), 4u);
+  EXPECT_EQ(half.manifest.state, "interrupted");
   EXPECT_EQ(code_of([&] { store_->write_session_image(id, ImageSlot::target("S"), frame(1)); }),
             StoreErrorCode::WrongState);
 

@@ -54,6 +54,8 @@ Timing read_timing(const Json& value, const std::string& path, Issues& issues) {
   ObjectReader in(value, path, issues);
   in.optional("lamp_settle_ms", timing.lamp_settle_ms, at_least(0));
   in.optional("max_lamp_on_ms", timing.max_lamp_on_ms, above(0));
+  in.optional("max_lamps_on", timing.max_lamps_on,
+              between(1, static_cast<double>(kLampNames.size())));
   in.reject_unknown_keys();
   return timing;
 }

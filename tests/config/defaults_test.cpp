@@ -23,6 +23,7 @@ TEST(Defaults, MinimalConfigLoads) {
   const RigConfig rig = parse_rig_config(minimal_config().dump(), "minimal.json");
   EXPECT_EQ(rig.timing.lamp_settle_ms, 200);
   EXPECT_EQ(rig.timing.max_lamp_on_ms, 15000);
+  EXPECT_EQ(rig.timing.max_lamps_on, 1);
   EXPECT_EQ(rig.state_dir, "/var/lib/horizond");
   EXPECT_EQ(rig.api.listen_address, "127.0.0.1");
   EXPECT_EQ(rig.api.port, 8470);

@@ -258,6 +258,10 @@ INSTANTIATE_TEST_SUITE_P(
              "must be greater than 0, got 0"),
         rule("max_on_fractional", kSim, {set("/timing/max_lamp_on_ms", 2.5)},
              "timing.max_lamp_on_ms", "expected an integer, got 2.5"),
+        rule("max_lamps_on_zero", kSim, {set("/timing/max_lamps_on", 0)}, "timing.max_lamps_on",
+             "must be between 1 and 8, got 0"),
+        rule("max_lamps_on_more_than_the_lamps", kSim, {set("/timing/max_lamps_on", 9)},
+             "timing.max_lamps_on", "must be between 1 and 8, got 9"),
         rule("max_on_shorter_than_a_capture", kSim, {set("/camera/frames_to_average", 1000)},
              "timing.max_lamp_on_ms",
              "15000 ms is too short: one capture keeps the lamp on for at least 20200 ms "

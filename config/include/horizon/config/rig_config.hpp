@@ -106,6 +106,9 @@ struct CameraConfig {
 struct Timing {
   int lamp_settle_ms = 200;
   int max_lamp_on_ms = 15000;
+  // Lamps the guard lets be on at once; more would overheat the target and
+  // mix lighting directions (a capture needs one lamp at a time).
+  int max_lamps_on = 1;
 };
 
 struct ApiConfig {

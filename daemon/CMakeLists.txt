@@ -3,3 +3,10 @@ add_subdirectory(core)
 add_subdirectory(api)
 # The crash-safe session store (daemon/store/README.md).
 add_subdirectory(store)
+
+# For now horizond has one mode, `horizond --all-off` (all_off/), for systemd's
+# ExecStopPost; it opens the relays only.
+add_executable(horizond main.cpp all_off/all_off.cpp)
+target_link_libraries(horizond PRIVATE
+  horizon_common horizon_config horizon_drivers CLI11::CLI11 horizon_warnings)
+install(TARGETS horizond RUNTIME DESTINATION bin)

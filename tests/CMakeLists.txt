@@ -61,11 +61,13 @@ add_test(NAME dependency_check_catches_drift
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_dependencies_selftest.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME include_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_include_rules.sh ${PROJECT_SOURCE_DIR})
+# Each script gets: the horizon binary, the source folder, the horizond binary.
 file(GLOB HORIZON_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${HORIZON_CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)
   add_test(NAME cli_${test_name}
-           COMMAND bash ${script} $<TARGET_FILE:horizon> ${PROJECT_SOURCE_DIR})
+           COMMAND bash ${script} $<TARGET_FILE:horizon> ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:horizond>)
 endforeach()
 
 # systemd/: the unit, its user, groups, directories and udev rules (docs/systemd.md).

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# horizond --all-off: a sim relay state file left with lamps on (as after a
+# kill -9) reads all off afterwards; a rig whose relay device is missing exits
+# non-zero naming the device and the config path; without --all-off horizond
+# says the acquisition daemon is not built yet.
+#   usage: all_off.sh HORIZON_BINARY SOURCE_DIR HORIZOND_BINARY
+set -euo pipefail
+source_dir=${2:?usage: all_off.sh HORIZON_BINARY SOURCE_DIR HORIZOND_BINARY}
+horizond=${3:?usage: all_off.sh HORIZON_BINARY SOURCE_DIR HORIZOND_BINARY}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# shellcheck source=lib/run.bash
+source "$(dirname "$0")/lib/run.bash"
+horizon=$horizond  # run() runs $horizon
+
+state="$work/relays.state"
+sed "s|\"state_file\": \"[^\"]*\"|\"state_file\": \"$state\"|" \
+  "$source_dir/config/rig.sim.json" >"$work/rig.json"
+grep -qF "$state" "$work/rig.json" || fail "could not point the sim config at $state"
+
+echo "a state file left with NE and W on reads all off after --all-off"
+printf '{"channels":[false,true,false,false,false,false,true,false],"format":"horizon-sim-relays/1"}\n' >"$state"
+run 0 --all-off --config "$work/rig.json"
+expect_line "every relay channel switched off"
+expect_line "$work/rig.json"
+expect_line "lamp NE (channel 1): off, read back off"
+expect_line "lamp W (channel 6): off, read back off"
+grep -q true "$state" && fail "the state file still has a lamp on: $(cat "$state")"
+[ "$(grep -o false "$state" | wc -l)" -eq 8 ] || fail "expected 8 channels off: $(cat "$state")"
+
+echo "running it again is harmless"
+run 0 --all-off --config "$work/rig.json"
+
+echo "a GPIO rig on a machine without its chip fails, naming the chip and the config"
+run 1 --all-off --config "$source_dir/config/rig.gpio-v4l2.json"
+expect_line "cannot switch the lamps off"
+expect_line "$source_dir/config/rig.gpio-v4l2.json: relays.gpio.chip:"
+if grep -qF "not built yet" "$work/out"; then
+  echo "NOTE: the GPIO relay backend is still a placeholder; not checking that it names gpiochip0"
+else
+  expect_line "gpiochip0"
+fi
+
+echo "an invalid config exits 2 naming the file"
+run 2 --all-off --config "$work/missing.json"
+expect_line "$work/missing.json"
+
+echo "without --all-off the acquisition daemon is not pretended"
+run 2 --config "$work/rig.json"
+expect_line "the acquisition daemon is not built yet (it arrives with issue 7)"
+run 2 --all-off
+expect_line "--all-off needs the rig config"
+
+echo "all horizond --all-off checks passed"

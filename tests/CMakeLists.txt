@@ -48,6 +48,8 @@ horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemo
                    horizon_daemon_store PkgConfig::HTTPLIB)
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
+# `horizon hw-check`'s capture sequence and verdicts on the sim bench (horizon/tools/hw_check.hpp).
+horizon_test_suite(horizon_hw_check_tests hw_check horizon_tools)
 # The pipeline measured against the simulated bench's ground truth, at the
 # rig's full image size (label "quality"; see CMakePresets.json for the asan run).
 horizon_test_suite(horizon_quality_tests quality LABEL quality horizon_tools)

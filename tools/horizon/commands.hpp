@@ -35,4 +35,8 @@ void add_synth_command(CLI::App& app, Action& run);
 // memory; print the cast-shadow table and write the report.
 void add_eval_command(CLI::App& app, Action& run);
 
+// `horizon hw-check --config RIG.json`: open the rig's devices, light each lamp
+// in turn and print a verdict per lamp (tools/lib hw_check.hpp).
+void add_hw_check_command(CLI::App& app, Action& run);
+
 }  // namespace horizon::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   // Subcommands register here.
   add_check_config_command(app, run);
   add_eval_command(app, run);
+  add_hw_check_command(app, run);
   add_inspect_command(app, run);
   add_process_command(app, run);
   add_relight_command(app, run);

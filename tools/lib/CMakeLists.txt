@@ -5,4 +5,4 @@ add_library(horizon_tools ${HORIZON_TOOLS_SOURCES})
 target_include_directories(horizon_tools PUBLIC include)
 target_link_libraries(horizon_tools
   PUBLIC horizon_config horizon_drivers horizon_pipeline horizon_sim
-  PRIVATE opencv_imgcodecs horizon_warnings)
+  PRIVATE opencv_imgcodecs spdlog::spdlog horizon_warnings)

@@ -355,6 +355,9 @@ void LampGuard::run_timer(std::stop_token stop) {
 }
 
 void LampGuard::enforce_on_time(Clock::time_point now, std::vector<HardwareFault>& tripped) {
+  if (retry_all_off_) {
+    return;  // already tripped and reported; retry_failed_all_off keeps at it
+  }
   std::string overdue;
   for (int channel = 0; channel < channel_count_; ++channel) {
     const auto& since = on_since_[static_cast<std::size_t>(channel)];
@@ -374,7 +377,7 @@ void LampGuard::enforce_on_time(Clock::time_point now, std::vector<HardwareFault
 }
 
 void LampGuard::enforce_interlock(Lock& lock, std::vector<HardwareFault>& tripped) {
-  if (!interlock_ || count_on() == 0) {
+  if (!interlock_ || count_on() == 0 || retry_all_off_) {
     return;
   }
   lock.unlock();
@@ -431,6 +434,9 @@ void LampGuard::report(const std::vector<HardwareFault>& tripped) const {
 }
 
 LampGuard::Clock::time_point LampGuard::next_wake(Clock::time_point now) const {
+  if (retry_all_off_) {
+    return *retry_all_off_;  // nothing else can be done before the bank answers
+  }
   Clock::time_point wake = now + kIdleWake;
   for (const auto& since : on_since_) {
     if (since) {
@@ -439,9 +445,6 @@ LampGuard::Clock::time_point LampGuard::next_wake(Clock::time_point now) const {
   }
   if (interlock_ && count_on() > 0) {
     wake = std::min(wake, now + settings_.interlock_poll);
-  }
-  if (retry_all_off_) {
-    wake = std::min(wake, *retry_all_off_);
   }
   return wake;
 }

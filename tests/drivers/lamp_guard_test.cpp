@@ -372,6 +372,20 @@ TEST_F(LampGuardTest, KeepsRetryingAnAllOffTheBankRefused) {
   EXPECT_TRUE(guard.channels_on().empty());
 }
 
+TEST_F(LampGuardTest, AnOnTimeTripWhoseAllOffFailsIsReportedOnceAndRetried) {
+  auto failing = bank();
+  fakes::SharedRelayBank* board = failing.get();
+  FaultCatcher catcher;
+  LampGuard guard(std::move(failing), settings(milliseconds(100)), {}, catcher.callback());
+  board->fail_all_off(2);  // the trip's all-off and the first retry fail
+  guard.switch_on(0);
+  ASSERT_TRUE(eventually([&] { return !sim_->contacts()[0]; }, milliseconds(4000)));
+  EXPECT_EQ(board->all_off_calls(), 1 + 3) << "start-up, the trip, two retries; no busy loop";
+  ASSERT_EQ(catcher.faults().size(), 1U);
+  EXPECT_EQ(catcher.faults()[0].code(), FaultCode::OnTimeExceeded);
+  EXPECT_THAT(catcher.faults()[0].what(), HasSubstr("switching the lamps off failed too"));
+}
+
 TEST_F(LampGuardTest, AStuckRelayThatReadsOnAfterSwitchOffIsReported) {
   LampGuard guard(bank(), settings());
   guard.switch_on(1);

@@ -12,7 +12,8 @@ trap 'rm -rf "$work"' EXIT
 
 # shellcheck source=lib/run.bash
 source "$(dirname "$0")/lib/run.bash"
-horizon=$horizond  # run() runs $horizon
+# shellcheck disable=SC2034  # run() in lib/run.bash runs $horizon
+horizon=$horizond
 
 state="$work/relays.state"
 sed "s|\"state_file\": \"[^\"]*\"|\"state_file\": \"$state\"|" \
@@ -36,11 +37,12 @@ echo "a GPIO rig on a machine without its chip fails, naming the chip and the co
 run 1 --all-off --config "$source_dir/config/rig.gpio-v4l2.json"
 expect_line "cannot switch the lamps off"
 expect_line "$source_dir/config/rig.gpio-v4l2.json: relays.gpio.chip:"
-if grep -qF "not built yet" "$work/out"; then
-  echo "NOTE: the GPIO relay backend is still a placeholder; not checking that it names gpiochip0"
-else
-  expect_line "gpiochip0"
-fi
+expect_line "'gpiochip0'"
+
+echo "a USB relay rig without its board fails, naming the board and the config"
+run 1 --all-off --config "$source_dir/config/rig.usbrelay-libcamera.json"
+expect_line "$source_dir/config/rig.usbrelay-libcamera.json: relays.usb-hid.serial:"
+expect_line "16c0:05df"
 
 echo "an invalid config exits 2 naming the file"
 run 2 --all-off --config "$work/missing.json"

@@ -5,6 +5,7 @@
 # the config path.
 #   usage: hw_check.sh HORIZON_BINARY SOURCE_DIR [HORIZOND_BINARY]
 set -euo pipefail
+# shellcheck disable=SC2034  # run() in lib/run.bash runs $horizon
 horizon=${1:?usage: hw_check.sh HORIZON_BINARY SOURCE_DIR}
 source_dir=${2:?usage: hw_check.sh HORIZON_BINARY SOURCE_DIR}
 work=$(mktemp -d)
@@ -39,11 +40,7 @@ expect_line "set camera.exposure_us to"
 echo "a GPIO + V4L2 rig on a machine without them fails at once, naming device and config"
 run 1 hw-check --config "$source_dir/config/rig.gpio-v4l2.json"
 expect_line "$source_dir/config/rig.gpio-v4l2.json: camera.v4l2.device:"
-if grep -qF "not built yet" "$work/out"; then
-  echo "NOTE: the V4L2 backend is still a placeholder; not checking that it names /dev/video0"
-else
-  expect_line "/dev/video0"
-fi
+expect_line "/dev/video0"
 grep -q "^lamp  channel" "$work/out" && fail "a table was printed for a rig that did not open"
 
 echo "an invalid config exits 2"

@@ -1,0 +1,190 @@
+#include "horizon/daemon/lamp_capture.hpp"
+
+#include <algorithm>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+
+#include "horizon/drivers/frame_grabber.hpp"
+#include "horizon/drivers/hardware_fault.hpp"
+
+namespace horizon::daemon {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using drivers::FaultCode;
+using drivers::HardwareFault;
+
+std::string percent(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f %%", 100.0 * fraction);
+  return text;
+}
+
+void throw_if_cancelled(const std::stop_token& stop) {
+  if (stop.stop_requested()) {
+    throw CaptureFault("cancelled", "the capture was cancelled; every lamp is off");
+  }
+}
+
+bool retryable(FaultCode code) {
+  return code == FaultCode::FrameTimeout || code == FaultCode::FrameDropped;
+}
+
+// A relay or guard fault while switching, in the words of the step.
+[[noreturn]] void throw_switch_fault(const std::string& what, const HardwareFault& fault) {
+  const std::string code = fault.code() == FaultCode::Interlock        ? "interlock_open"
+                           : fault.code() == FaultCode::OnTimeExceeded ? "lamp_on_too_long"
+                                                                       : "relay_fault";
+  throw CaptureFault(code, "could not switch " + what + ": " + fault.what());
+}
+
+// Every lamp off whatever happens inside the step; a failure here is logged by
+// the guard and must not hide the fault already on its way.
+class LampsOff {
+ public:
+  explicit LampsOff(drivers::LampGuard& guard) : guard_(guard) {}
+  LampsOff(const LampsOff&) = delete;
+  LampsOff& operator=(const LampsOff&) = delete;
+  ~LampsOff() {
+    try {
+      guard_.all_off();
+    } catch (...) {  // NOLINT(bugprone-empty-catch): the guard has logged it
+    }
+  }
+
+ private:
+  drivers::LampGuard& guard_;
+};
+
+}  // namespace
+
+LampCaptureSettings lamp_capture_settings(const config::RigConfig& rig) {
+  LampCaptureSettings settings;
+  settings.settle = std::chrono::milliseconds(rig.timing.lamp_settle_ms);
+  settings.frames_to_average = std::max(1, rig.camera.frames_to_average);
+  if (const auto* v4l2 = std::get_if<config::V4l2Camera>(&rig.camera.params)) {
+    settings.extra_frames_to_discard = v4l2->frames_to_discard;
+  }
+  const auto exposure_ms = static_cast<long long>(rig.camera.exposure_us / 1000.0);
+  settings.frame_timeout = std::chrono::milliseconds(std::max(2000LL, 4 * exposure_ms + 1000));
+  return settings;
+}
+
+LampCapture::LampCapture(drivers::LampGuard& guard, drivers::Camera& camera, LampLedger* ledger,
+                         LampCaptureSettings settings)
+    : guard_(guard), camera_(camera), ledger_(ledger), settings_(settings) {}
+
+void LampCapture::wait_until(Clock::time_point when, std::stop_token stop) const {
+  std::mutex mutex;
+  std::condition_variable_any never;
+  std::unique_lock lock(mutex);
+  never.wait_until(lock, stop, when, [] { return false; });
+  throw_if_cancelled(stop);
+}
+
+CapturedImage LampCapture::grab(const std::string& what, Clock::time_point settled,
+                                std::stop_token stop) {
+  wait_until(settled, stop);
+  drivers::GrabRequest request;
+  request.not_before = settled;
+  request.extra_frames_to_discard = settings_.extra_frames_to_discard;
+  request.frames_to_average = settings_.frames_to_average;
+  request.frame_timeout = settings_.frame_timeout;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      const drivers::GrabbedImage grabbed = drivers::grab_settled(camera_, request);
+      throw_if_cancelled(stop);
+      CapturedImage out;
+      out.image = grabbed.frame.image;
+      out.metadata = grabbed.frame.metadata;
+      out.captured_at = std::chrono::system_clock::now();
+      out.mean = cv::mean(out.image)[0] / 65535.0;
+      out.saturated_fraction = static_cast<double>(cv::countNonZero(out.image == 65535)) /
+                               static_cast<double>(std::max<std::size_t>(out.image.total(), 1));
+      out.frames_dropped = grabbed.frames_dropped;
+      out.attempts = attempt;
+      return out;
+    } catch (const HardwareFault& fault) {
+      throw_if_cancelled(stop);
+      if (!retryable(fault.code())) {
+        throw CaptureFault("camera_fault",
+                           "the camera failed while taking " + what + ": " + fault.what());
+      }
+      if (attempt > settings_.frame_retries) {
+        throw CaptureFault("camera_timeout", "the camera sent no usable frame for " + what +
+                                                 " after " + std::to_string(attempt) +
+                                                 " tries: " + fault.what());
+      }
+    }
+  }
+}
+
+void LampCapture::check_saturation(const std::string& what, const CapturedImage& image) const {
+  if (image.saturated_fraction > settings_.max_saturated_fraction) {
+    throw CaptureFault("saturated", what + " is saturated: " + percent(image.saturated_fraction) +
+                                        " of the pixels are at full scale (at most " +
+                                        percent(settings_.max_saturated_fraction) +
+                                        "); shorten the exposure or lower the gain");
+  }
+}
+
+CapturedImage LampCapture::dark(std::stop_token stop) {
+  const LampsOff off(guard_);
+  throw_if_cancelled(stop);
+  try {
+    guard_.all_off();
+  } catch (const HardwareFault& fault) {
+    throw_switch_fault("every lamp off for the dark frame", fault);
+  }
+  const CapturedImage image = grab("the dark frame", Clock::now() + settings_.settle, stop);
+  check_saturation("the dark frame", image);
+  return image;
+}
+
+CapturedImage LampCapture::under_lamp(const config::Lamp& lamp, const CapturedImage& dark,
+                                      std::stop_token stop) {
+  const std::string what = "the image under lamp " + lamp.name;
+  const LampsOff off(guard_);
+  throw_if_cancelled(stop);
+  Clock::time_point on;
+  try {
+    guard_.switch_on(lamp.relay_channel);
+    on = Clock::now();
+  } catch (const HardwareFault& fault) {
+    throw_switch_fault("lamp " + lamp.name + " on", fault);
+  }
+  const auto record_on_time = [&] {
+    if (ledger_ != nullptr) {
+      ledger_->record(lamp.name, on, Clock::now());
+    }
+  };
+  CapturedImage image;
+  try {
+    image = grab(what, on + settings_.settle, stop);
+  } catch (...) {
+    record_on_time();
+    throw;
+  }
+  try {
+    guard_.switch_off(lamp.relay_channel);
+  } catch (const HardwareFault& fault) {
+    record_on_time();
+    throw_switch_fault("lamp " + lamp.name + " off", fault);
+  }
+  record_on_time();
+  check_saturation(what, image);
+  const double light = image.mean - dark.mean;
+  if (light < settings_.min_light_over_dark) {
+    throw CaptureFault("lamp_not_lighting",
+                       "lamp " + lamp.name + " (relay channel " +
+                           std::to_string(lamp.relay_channel) + ") did not light: its image is " +
+                           percent(std::max(light, 0.0)) +
+                           " of full scale brighter than the dark frame; check the bulb, its fuse "
+                           "and its relay wiring");
+  }
+  return image;
+}
+
+}  // namespace horizon::daemon

@@ -1,5 +1,6 @@
 #include "horizon/drivers/registry.hpp"
 
+#include <algorithm>
 #include <functional>
 
 #include "horizon/drivers/gpio_backends.hpp"
@@ -104,6 +105,17 @@ CameraSettings camera_settings_of(const config::CameraConfig& camera) {
   }
   // The sim camera's size is its bench's (the sim block, or a command line's override).
   return settings;
+}
+
+GrabRequest grab_request_of(const config::RigConfig& rig) {
+  GrabRequest request;
+  request.frames_to_average = std::max(1, rig.camera.frames_to_average);
+  if (const auto* v4l2 = std::get_if<config::V4l2Camera>(&rig.camera.params)) {
+    request.extra_frames_to_discard = v4l2->frames_to_discard;
+  }
+  const auto exposure_ms = static_cast<long long>(rig.camera.exposure_us / 1000.0);
+  request.frame_timeout = std::chrono::milliseconds(std::max(2000LL, 4 * exposure_ms + 1000));
+  return request;
 }
 
 std::unique_ptr<RelayBank> open_relay_bank(const config::RigConfig& rig,

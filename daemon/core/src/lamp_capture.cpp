@@ -7,6 +7,7 @@
 
 #include "horizon/drivers/frame_grabber.hpp"
 #include "horizon/drivers/hardware_fault.hpp"
+#include "horizon/drivers/registry.hpp"
 
 namespace horizon::daemon {
 
@@ -63,12 +64,10 @@ class LampsOff {
 LampCaptureSettings lamp_capture_settings(const config::RigConfig& rig) {
   LampCaptureSettings settings;
   settings.settle = std::chrono::milliseconds(rig.timing.lamp_settle_ms);
-  settings.frames_to_average = std::max(1, rig.camera.frames_to_average);
-  if (const auto* v4l2 = std::get_if<config::V4l2Camera>(&rig.camera.params)) {
-    settings.extra_frames_to_discard = v4l2->frames_to_discard;
-  }
-  const auto exposure_ms = static_cast<long long>(rig.camera.exposure_us / 1000.0);
-  settings.frame_timeout = std::chrono::milliseconds(std::max(2000LL, 4 * exposure_ms + 1000));
+  const drivers::GrabRequest grab = drivers::grab_request_of(rig);
+  settings.frames_to_average = grab.frames_to_average;
+  settings.extra_frames_to_discard = grab.extra_frames_to_discard;
+  settings.frame_timeout = grab.frame_timeout;
   return settings;
 }
 

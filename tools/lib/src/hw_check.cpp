@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "horizon/drivers/frame_grabber.hpp"
+#include "horizon/drivers/registry.hpp"
 
 namespace horizon::tools {
 
@@ -70,13 +71,10 @@ LampCheck check_lamp(const HwCheckRig& rig, const config::RigConfig& config,
 HwCheckOptions hw_check_options(const config::RigConfig& rig) {
   HwCheckOptions options;
   options.settle = std::chrono::milliseconds(rig.timing.lamp_settle_ms);
-  options.frames_to_average = std::max(1, rig.camera.frames_to_average);
-  if (const auto* v4l2 = std::get_if<config::V4l2Camera>(&rig.camera.params)) {
-    options.extra_frames_to_discard = v4l2->frames_to_discard;
-  }
-  // A frame takes at least its exposure; long exposures need a longer wait.
-  const auto exposure_ms = static_cast<long long>(rig.camera.exposure_us / 1000.0);
-  options.frame_timeout = std::chrono::milliseconds(std::max(2000LL, 4 * exposure_ms + 1000));
+  const drivers::GrabRequest grab = drivers::grab_request_of(rig);
+  options.frames_to_average = grab.frames_to_average;
+  options.extra_frames_to_discard = grab.extra_frames_to_discard;
+  options.frame_timeout = grab.frame_timeout;
   return options;
 }
 

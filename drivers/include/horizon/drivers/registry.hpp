@@ -10,6 +10,7 @@
 
 #include "horizon/config/rig_config.hpp"
 #include "horizon/drivers/camera.hpp"
+#include "horizon/drivers/frame_grabber.hpp"
 #include "horizon/drivers/hardware_fault.hpp"
 #include "horizon/drivers/operator_input.hpp"
 #include "horizon/drivers/relay_bank.hpp"
@@ -47,5 +48,10 @@ std::unique_ptr<RelayBank> open_relay_bank(const config::RigConfig& rig, const s
 
 // The camera settings the config asks for.
 CameraSettings camera_settings_of(const config::CameraConfig& camera);
+
+// How the rig takes one image after a lamp change (not_before left unset): its
+// frames to average, its V4L2 frames to discard, and a frame timeout that
+// allows for the exposure (at least 2 s; 4 exposures + 1 s for long ones).
+GrabRequest grab_request_of(const config::RigConfig& rig);
 
 }  // namespace horizon::drivers

@@ -9,6 +9,8 @@
 
 #include <map>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "frame_sizes.hpp"
 #include "horizon/drivers/sim_rig.hpp"
@@ -29,12 +31,12 @@ struct Prepared {
   Maps maps;
 };
 
-const Prepared& prepared_at(int64_t megapixels) {
-  static std::map<int64_t, std::unique_ptr<Prepared>> cache;
-  auto& slot = cache[megapixels];
+const Prepared& prepared_at(int64_t megapixels, const std::string& scene = "small-objects") {
+  static std::map<std::pair<int64_t, std::string>, std::unique_ptr<Prepared>> cache;
+  auto& slot = cache[{megapixels, scene}];
   if (!slot) {
     drivers::SimRigOverrides overrides;
-    overrides.scene = "small-objects";
+    overrides.scene = scene;
     overrides.size = frame_size(megapixels);
     overrides.noise = config::NoiseLevel::Realistic;
     slot = std::make_unique<Prepared>();
@@ -66,6 +68,21 @@ void BM_Shadows(benchmark::State& state) {
     for (size_t k = 0; k < r.corrected.size(); ++k) {
       benchmark::DoNotOptimize(
           detect_shadows(r.corrected[k], r.normals, r.lamp_positions_mm[k], r.geometry.px_to_mm));
+    }
+  }
+  set_pixels(state, p);
+}
+
+// A surface with thousands of small shadows per lamp (plaster) is where a
+// per-region cost shows: shadows and ridges must stay linear in pixels.
+void BM_ShadowsAndRidgesPlaster(benchmark::State& state) {
+  const Prepared& p = prepared_at(state.range(0), "plaster");
+  const PipelineResult& r = p.result;
+  for (auto _ : state) {
+    for (size_t k = 0; k < r.corrected.size(); ++k) {
+      const LampShadows shadows =
+          detect_shadows(r.corrected[k], r.normals, r.lamp_positions_mm[k], r.geometry.px_to_mm);
+      benchmark::DoNotOptimize(find_ridges(shadows, r.lamp_positions_mm[k], r.geometry.px_to_mm));
     }
   }
   set_pixels(state, p);
@@ -112,6 +129,7 @@ void BM_WholePipeline(benchmark::State& state) {
 #define HORIZON_SIZES Arg(2)->Arg(12)->Arg(24)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_Shadows)->HORIZON_SIZES;
 BENCHMARK(BM_Ridges)->HORIZON_SIZES;
+BENCHMARK(BM_ShadowsAndRidgesPlaster)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_HorizonMaps)->HORIZON_SIZES;
 BENCHMARK(BM_Relight)->HORIZON_SIZES;
 BENCHMARK(BM_WholePipeline)->HORIZON_SIZES;

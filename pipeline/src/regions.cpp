@@ -4,9 +4,14 @@
 
 namespace horizon::pipeline::detail {
 
-Regions label_regions(const cv::Mat& mask) {
+Regions label_regions(const cv::Mat& mask, bool with_areas) {
   constexpr int kEightConnected = 8;
   Regions out;
+  if (!with_areas) {
+    const int count = cv::connectedComponents(mask, out.labels, kEightConnected, CV_32S);
+    out.area.assign(static_cast<std::size_t>(count), 0);
+    return out;
+  }
   cv::Mat stats;
   cv::Mat centroids;
   const int count =

@@ -26,7 +26,7 @@ class StateMap {
   // Shadow regions are the 8-connected components of the shadow mask; one
   // without cast pixels is attached-only and lit for the walk.
   explicit StateMap(const LampShadows& shadows) {
-    const detail::Regions regions = detail::label_regions(shadows.shadow);
+    const detail::Regions regions = detail::label_regions(shadows.shadow, false);
     std::vector<std::uint8_t> casts(regions.area.size(), 0);
     for (int row = 0; row < shadows.cast.rows; ++row) {
       const std::uint8_t* cast = shadows.cast.ptr<std::uint8_t>(row);

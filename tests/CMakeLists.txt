@@ -51,10 +51,13 @@ horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
 # `horizon hw-check`'s capture sequence and verdicts on the sim bench (horizon/tools/hw_check.hpp).
 horizon_test_suite(horizon_hw_check_tests hw_check horizon_tools)
 # The pipeline measured against the simulated bench's ground truth, at the
-# rig's full image size (label "quality"; see CMakePresets.json for the asan run).
-horizon_test_suite(horizon_quality_tests quality LABEL quality horizon_tools)
-target_compile_definitions(horizon_quality_tests PRIVATE
-  HORIZON_QUALITY_WIDTH=${HORIZON_QUALITY_WIDTH} HORIZON_QUALITY_HEIGHT=${HORIZON_QUALITY_HEIGHT})
+# rig's full image size (label "quality"). The asan test preset leaves that
+# label out (docs/development.md), so the sanitizer build does not build it.
+if(NOT HORIZON_SANITIZE)
+  horizon_test_suite(horizon_quality_tests quality LABEL quality horizon_tools)
+  target_compile_definitions(horizon_quality_tests PRIVATE
+    HORIZON_QUALITY_WIDTH=${HORIZON_QUALITY_WIDTH} HORIZON_QUALITY_HEIGHT=${HORIZON_QUALITY_HEIGHT})
+endif()
 
 # Whole-tree checks and command-line tests, run as scripts.
 add_test(NAME dependencies_match_find_calls
@@ -91,4 +94,8 @@ set_tests_properties(systemd_unit_verify systemd_unit_security systemd_unit_cont
                      systemd_sysusers_tmpfiles systemd_udev_rules systemd_install
                      PROPERTIES LABELS systemd SKIP_RETURN_CODE 77 TIMEOUT 120)
 
-add_subdirectory(bench)
+# Benchmarks are timed by hand on the default build; under the sanitizers
+# their figures mean nothing, so that build skips them (it is CI's longest step).
+if(NOT HORIZON_SANITIZE)
+  add_subdirectory(bench)
+endif()

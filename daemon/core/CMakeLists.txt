@@ -4,5 +4,5 @@ file(GLOB_RECURSE HORIZON_DAEMON_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(horizon_daemon_core ${HORIZON_DAEMON_CORE_SOURCES})
 target_include_directories(horizon_daemon_core PUBLIC include)
 target_link_libraries(horizon_daemon_core
-  PUBLIC horizon_drivers horizon_pipeline horizon_config
+  PUBLIC horizon_drivers horizon_pipeline horizon_config horizon_daemon_store
   PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads horizon_warnings)

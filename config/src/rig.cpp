@@ -80,6 +80,7 @@ RigConfig read_rig(const Json& root, Issues& issues) {
   const auto relays = read_section<RelayConfig>(in, "relays", true, read_relays);
   const auto camera = read_section<CameraConfig>(in, "camera", true, read_camera);
   const auto timing = read_section<Timing>(in, "timing", false, read_timing);
+  const auto capture = read_section<CaptureConfig>(in, "capture", false, read_capture);
   std::string state_dir = rig.state_dir.string();
   if (in.optional("state_dir", state_dir, non_empty()))
     rig.state_dir = state_dir;
@@ -93,6 +94,7 @@ RigConfig read_rig(const Json& root, Issues& issues) {
   rig.relays = relays.value;
   rig.camera = camera.value;
   rig.timing = timing.value;  // an absent section reads as its defaults
+  rig.capture = capture.value;
   rig.api = api.value;
   rig.operator_input = input.value;
   return rig;

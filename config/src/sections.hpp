@@ -24,6 +24,7 @@ RelayConfig read_relays(const Json& value, const std::string& path, Issues& issu
 CameraConfig read_camera(const Json& value, const std::string& path, Issues& issues);
 Response read_response(const Json& value, const std::string& path, Issues& issues);
 Timing read_timing(const Json& value, const std::string& path, Issues& issues);
+CaptureConfig read_capture(const Json& value, const std::string& path, Issues& issues);
 ApiConfig read_api(const Json& value, const std::string& path, Issues& issues);
 OperatorInputConfig read_operator_input(const Json& value, const std::string& path, Issues& issues);
 

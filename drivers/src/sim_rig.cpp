@@ -70,6 +70,10 @@ SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& 
   out.bench.render.optics.stray_light = realistic ? block->stray_light : 0.0;
   out.bench.render.optics.interreflection = realistic ? 1.0 : 0.0;
   out.bench.scene = sim::load_scene(overrides.scene.value_or(block->scene));
+  // The board on the sim bench is the one the config says is printed.
+  out.bench.checkerboard.inner_cols = rig.capture.checkerboard.inner_cols;
+  out.bench.checkerboard.inner_rows = rig.capture.checkerboard.inner_rows;
+  out.bench.checkerboard.square_mm = rig.capture.checkerboard.square_mm;
   out.camera.sensor = sensor_of(rig.camera, *block, realistic);
   out.camera.seed = overrides.seed.value_or(block->seed);
   out.camera.latency = std::chrono::milliseconds(static_cast<long long>(block->latency_ms));

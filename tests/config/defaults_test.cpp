@@ -33,6 +33,24 @@ TEST(Defaults, MinimalConfigLoads) {
   EXPECT_EQ(std::get<SimRelays>(rig.relays.params).state_file, "");
 }
 
+TEST(Defaults, CaptureDefaults) {
+  const RigConfig rig = parse_rig_config(minimal_config().dump(), "minimal.json");
+  EXPECT_EQ(rig.capture.checkerboard.inner_cols, 9);
+  EXPECT_EQ(rig.capture.checkerboard.inner_rows, 6);
+  EXPECT_DOUBLE_EQ(rig.capture.checkerboard.square_mm, 30.0);
+  EXPECT_EQ(rig.capture.checkerboard_lamp, "N");
+  EXPECT_EQ(rig.capture.frame_retries, 2);
+  EXPECT_DOUBLE_EQ(rig.capture.max_saturated_fraction, 0.01);
+  EXPECT_DOUBLE_EQ(rig.capture.min_light_over_dark, 0.002);
+  EXPECT_EQ(rig.capture.prompt_timeout_s, 1800);
+  EXPECT_DOUBLE_EQ(rig.capture.calibration_warn_age_h, 168.0);
+  EXPECT_DOUBLE_EQ(rig.capture.bulb_life_h, 2000.0);
+  EXPECT_DOUBLE_EQ(rig.capture.max_duty_cycle, 0.5);
+  EXPECT_EQ(rig.capture.duty_window_s, 60);
+  EXPECT_DOUBLE_EQ(rig.capture.preview_azimuth_deg, 22.5);
+  EXPECT_DOUBLE_EQ(rig.capture.preview_elevation_deg, 30.0);
+}
+
 TEST(Defaults, CameraDefaults) {
   const RigConfig rig = parse_rig_config(minimal_config().dump(), "minimal.json");
   EXPECT_DOUBLE_EQ(rig.camera.exposure_us, 20000.0);

@@ -273,6 +273,37 @@ INSTANTIATE_TEST_SUITE_P(
     name_of);
 
 INSTANTIATE_TEST_SUITE_P(
+    Capture, SingleRule,
+    ::testing::Values(rule("not_an_object", kSim, {set("/capture", 3)}, "capture",
+                           "expected an object, got an integer"),
+                      rule("board_one_number", kSim,
+                           {set("/capture/checkerboard/inner_corners", Json::array({9}))},
+                           "capture.checkerboard.inner_corners",
+                           "expected two numbers [columns, rows] of inner corners, got 1"),
+                      rule("board_too_few_corners", kSim,
+                           {set("/capture/checkerboard/inner_corners", Json::array({9, 1}))},
+                           "capture.checkerboard.inner_corners[1]", "must be at least 2, got 1"),
+                      rule("board_square_zero", kSim, {set("/capture/checkerboard/square_mm", 0)},
+                           "capture.checkerboard.square_mm", "must be greater than 0, got 0"),
+                      rule("board_lamp_unknown", kSim, {set("/capture/checkerboard_lamp", "NNE")},
+                           "capture.checkerboard_lamp",
+                           "unknown lamp \"NNE\" (expected N, NE, E, SE, S, SW, W or NW)"),
+                      rule("retries_negative", kSim, {set("/capture/frame_retries", -1)},
+                           "capture.frame_retries", "must be between 0 and 10, got -1"),
+                      rule("saturation_above_one", kSim,
+                           {set("/capture/max_saturated_fraction", 2)},
+                           "capture.max_saturated_fraction", "must be between 0 and 1, got 2"),
+                      rule("prompt_timeout_zero", kSim, {set("/capture/prompt_timeout_s", 0)},
+                           "capture.prompt_timeout_s", "must be greater than 0, got 0"),
+                      rule("duty_cycle_zero", kSim, {set("/capture/max_duty_cycle", 0)},
+                           "capture.max_duty_cycle", "must be between 0.01 and 1, got 0"),
+                      rule("preview_below_plane", kSim, {set("/capture/preview_elevation_deg", 0)},
+                           "capture.preview_elevation_deg", "must be between 1 and 90, got 0"),
+                      rule("misspelt_key", kSim, {set("/capture/bulb_life_hours", 100)},
+                           "capture.bulb_life_hours", "unknown key")),
+    name_of);
+
+INSTANTIATE_TEST_SUITE_P(
     Api, SingleRule,
     ::testing::Values(
         rule("port_zero", kSim, {set("/api/port", 0)}, "api.port",

@@ -111,6 +111,32 @@ struct Timing {
   int max_lamps_on = 1;
 };
 
+// The printed board of the geometry calibration (DESIGN.md step 2).
+struct CheckerboardConfig {
+  int inner_cols = 9;  // inner corners along a row
+  int inner_rows = 6;
+  double square_mm = 30.0;
+};
+
+// How the daemon runs calibrations and captures (its checks, prompts and lamp
+// bookkeeping); the defaults suit a bench of 75 W halogens.
+struct CaptureConfig {
+  CheckerboardConfig checkerboard;
+  std::string checkerboard_lamp = "N";   // the lamp lit for the checkerboard image
+  int frame_retries = 2;                 // a timed-out or dropped frame is tried again
+  double max_saturated_fraction = 0.01;  // of the pixels at the top code
+  // A lamp brighter than the dark frame by less than this fraction of full
+  // scale did not light (a dead bulb, a loose wire).
+  double min_light_over_dark = 0.002;
+  int prompt_timeout_s = 1800;          // the operator's time to place a target
+  double calibration_warn_age_h = 168;  // older calibrations get a warning
+  double bulb_life_h = 2000;            // rated halogen life, for the lamp-hours warning
+  double max_duty_cycle = 0.5;          // of any duty window, per lamp
+  int duty_window_s = 60;
+  double preview_azimuth_deg = 22.5;  // the relit preview's novel light
+  double preview_elevation_deg = 30.0;
+};
+
 struct ApiConfig {
   std::string listen_address = "127.0.0.1";
   int port = 8470;
@@ -138,6 +164,7 @@ struct RigConfig {
   RelayConfig relays;
   CameraConfig camera;
   Timing timing;
+  CaptureConfig capture;
   std::filesystem::path state_dir = "/var/lib/horizond";
   ApiConfig api;
   OperatorInputConfig operator_input;

@@ -12,6 +12,14 @@ if(HORIZON_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# lld links the test executables, heavy with debug information, about three
+# times faster than GNU ld (docs/development.md); tools/dev installs it. The
+# build still works with the system linker where it is absent.
+find_program(HORIZON_LLD ld.lld)
+if(HORIZON_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Dependencies)
 include(Warnings)

@@ -12,6 +12,7 @@
 #include "horizon/pipeline/io/directions.hpp"
 #include "plane_jacobian.hpp"
 #include "rounding.hpp"
+#include "zeroed_mat.hpp"
 
 namespace horizon::pipeline {
 namespace {
@@ -222,7 +223,8 @@ cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
   const cv::Point2d toward = pixel_step(px_to_mm, e.valid.size(), azimuth_deg);
   const cv::Point2d world(std::sin(azimuth_deg / kDegrees), std::cos(azimuth_deg / kDegrees));
   const cv::Size size = e.valid.size();
-  cv::Mat out = cv::Mat::zeros(size, CV_32FC1);
+  // Written only where a ridge is in reach.
+  cv::Mat out = detail::zeroed_mat(size, CV_32FC1);
   const bool along_cols = std::abs(toward.x) >= std::abs(toward.y);
   // Walk away from the lamp: against `toward`.
   const cv::Point2d step = -toward;

@@ -10,6 +10,7 @@
 #include "plane_jacobian.hpp"
 #include "regions.hpp"
 #include "rounding.hpp"
+#include "zeroed_mat.hpp"
 
 namespace horizon::pipeline {
 namespace {
@@ -62,6 +63,19 @@ class StateMap {
     return state_.at<std::uint8_t>(row, col) == code(State::shadow);
   }
   const std::uint8_t* row_states(int row) const { return state_.ptr<std::uint8_t>(row); }
+  // Whether any of the 8 neighbours of an inner or border pixel is lit.
+  bool lit_neighbour(int col, int row) const {
+    const int r0 = std::max(row - 1, 0), r1 = std::min(row + 1, state_.rows - 1);
+    const int c0 = std::max(col - 1, 0), c1 = std::min(col + 1, state_.cols - 1);
+    for (int r = r0; r <= r1; ++r) {
+      const std::uint8_t* states = state_.ptr<std::uint8_t>(r);
+      for (int c = c0; c <= c1; ++c) {
+        if (states[c] == code(State::lit))
+          return true;
+      }
+    }
+    return false;
+  }
   cv::Size size() const { return state_.size(); }
 
  private:
@@ -303,17 +317,20 @@ LampRidges find_ridges(const LampShadows& shadows, const cv::Vec3d& lamp_mm,
   const StateMap map(shadows);
   const cv::Size size = map.size();
   LampRidges out;
-  out.ridge = cv::Mat::zeros(size, CV_8UC1);
-  out.height_mm = cv::Mat::zeros(size, CV_32FC1);
-  out.point_mm = cv::Mat::zeros(size, CV_32FC2);
+  // Heights and points are written at the ridge pixels only.
+  out.ridge = detail::zeroed_mat(size, CV_8UC1);
+  out.height_mm = detail::zeroed_mat(size, CV_32FC1);
+  out.point_mm = detail::zeroed_mat(size, CV_32FC2);
   std::vector<RowFinds> finds(static_cast<size_t>(size.height));
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       const std::uint8_t* state = map.row_states(row);
       RowFinds& found = finds[static_cast<size_t>(row)];
       for (int col = 0; col < size.width; ++col) {
-        // Only pixels of cast regions can be ridge candidates.
-        if (state[col] != static_cast<std::uint8_t>(State::shadow))
+        // Only pixels of cast regions can be ridge candidates, and only those
+        // with a lit neighbour: the step toward the lamp is a unit vector, so
+        // it rounds to one of the 8 neighbours (never the pixel itself).
+        if (state[col] != static_cast<std::uint8_t>(State::shadow) || !map.lit_neighbour(col, row))
           continue;
         const Candidate c = test_pixel(map, px_to_mm, lamp_mm, params, col, row);
         if (!c.boundary)

@@ -15,3 +15,9 @@ target_link_libraries(horizon_pipeline
 set_source_files_properties(src/normals.cpp src/reference.cpp
                             src/integrate.cpp src/height_horizons.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>")
+
+# Shadow detection's first pass computes every pixel's lamp direction (a
+# square root and three divides) in a branch-free loop; -fno-math-errno lets
+# GCC vectorise its sqrt (errno is never read; no result changes).
+set_source_files_properties(src/shadows.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3;-fno-math-errno>")

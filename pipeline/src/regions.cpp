@@ -1,12 +1,59 @@
 #include "regions.hpp"
 
+#include <mutex>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 namespace horizon::pipeline::detail {
+namespace {
+
+// Label buffers kept for the next labelling: as many as labellings run at
+// once (one lamp per core), at most.
+constexpr std::size_t kPooledBuffers = 2;
+
+std::mutex& pool_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+std::vector<cv::Mat>& pool() {
+  static auto* buffers = new std::vector<cv::Mat>;  // never destroyed
+  return *buffers;
+}
+
+// A pooled CV_32SC1 buffer of `size` if there is one, else an empty matrix
+// (connectedComponents allocates it).
+cv::Mat take_buffer(cv::Size size) {
+  const std::lock_guard<std::mutex> lock(pool_mutex());
+  std::vector<cv::Mat>& buffers = pool();
+  for (auto it = buffers.begin(); it != buffers.end(); ++it) {
+    if (it->size() == size) {
+      cv::Mat buffer = std::move(*it);
+      buffers.erase(it);
+      return buffer;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+Regions::~Regions() {
+  // Only a buffer nobody else holds, continuous and of the labels' type.
+  if (labels.empty() || labels.type() != CV_32SC1 || !labels.isContinuous() ||
+      labels.u == nullptr || labels.u->refcount != 1)
+    return;
+  const std::lock_guard<std::mutex> lock(pool_mutex());
+  std::vector<cv::Mat>& buffers = pool();
+  if (buffers.size() >= kPooledBuffers)
+    buffers.erase(buffers.begin());  // the oldest (perhaps of another size)
+  buffers.push_back(std::move(labels));
+}
 
 Regions label_regions(const cv::Mat& mask, bool with_areas) {
   constexpr int kEightConnected = 8;
   Regions out;
+  out.labels = take_buffer(mask.size());
   if (!with_areas) {
     const int count = cv::connectedComponents(mask, out.labels, kEightConnected, CV_32S);
     out.area.assign(static_cast<std::size_t>(count), 0);

@@ -10,7 +10,18 @@
 
 namespace horizon::pipeline::detail {
 
+// The labels' memory (a full-size int image) comes from a small pool and goes
+// back to it when the Regions is destroyed: fresh memory of that size comes
+// from the kernel page by page (a fault per 4 KB), and each lamp labels two
+// such images. A labels matrix still shared elsewhere is not pooled.
 struct Regions {
+  Regions() = default;
+  Regions(const Regions&) = delete;
+  Regions& operator=(const Regions&) = delete;
+  Regions(Regions&&) noexcept = default;
+  Regions& operator=(Regions&&) noexcept = default;
+  ~Regions();
+
   cv::Mat labels;         // CV_32SC1, 0 where the mask is 0, else 1..count
   std::vector<int> area;  // pixels per label (area[0]: the background's), or 0s
 };

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "threshold_parts.hpp"
 #include "uniform_histogram.hpp"
 
 namespace horizon::pipeline {
@@ -24,64 +25,17 @@ void for_each_masked(const cv::Mat& values, const cv::Mat& mask, Visit&& visit) 
   }
 }
 
-// What one pass over the masked values gives: their count, how many are
-// below 0 and the largest.
-struct MaskedStats {
-  double total = 0.0;
-  double below = 0.0;
-  double largest = 0.0;
-};
-
-MaskedStats masked_stats(const cv::Mat& values, const cv::Mat& mask) {
-  std::int64_t total = 0, below = 0;
-  float largest = -std::numeric_limits<float>::infinity();
-  for_each_masked(values, mask, [&](float v) {
-    ++total;
-    below += v < 0.0F ? 1 : 0;
-    largest = v > largest ? v : largest;
-  });
-  MaskedStats stats;
-  stats.total = static_cast<double>(total);
-  stats.below = static_cast<double>(below);
-  stats.largest = total > 0 ? largest : 0.0;
+detail::MaskedStats masked_stats(const cv::Mat& values, const cv::Mat& mask) {
+  detail::MaskedStats stats;
+  for_each_masked(values, mask, [&](float v) { stats.add(v); });
   return stats;
 }
 
-// Counts of the masked values in `bins` equal bins over [0, top); values below
-// 0 count in the first bin and values at or above `top` in the last.
-std::vector<double> histogram(const cv::Mat& values, const cv::Mat& mask, int bins, double top,
-                              const MaskedStats& stats) {
+detail::UniformHistogram masked_histogram(const cv::Mat& values, const cv::Mat& mask, int bins,
+                                          double top) {
   detail::UniformHistogram hist(bins, top);
   for_each_masked(values, mask, [&](float v) { hist.add(v); });
-  std::vector<double> counts(static_cast<size_t>(bins));
-  double inside = 0.0;
-  for (int i = 0; i < bins; ++i) {
-    counts[static_cast<size_t>(i)] = static_cast<double>(hist[i]);
-    inside += static_cast<double>(hist[i]);
-  }
-  counts.front() += stats.below;
-  counts.back() += std::max(0.0, stats.total - inside - stats.below);
-  return counts;
-}
-
-// The value below which `fraction` of the masked values lie, to 1/8192 of the
-// largest value.
-double value_at_percentile(const cv::Mat& values, const cv::Mat& mask, const MaskedStats& stats,
-                           double fraction) {
-  const double largest = stats.largest;
-  if (largest <= 0.0)
-    return 0.0;
-  constexpr int kFine = 8192;
-  const double top = std::nextafter(largest, std::numeric_limits<double>::infinity());
-  const std::vector<double> fine = histogram(values, mask, kFine, top, stats);
-  const double wanted = fraction * stats.total;
-  double seen = 0.0;
-  for (int i = 0; i < kFine; ++i) {
-    seen += fine[static_cast<size_t>(i)];
-    if (seen >= wanted)
-      return (i + 1) * top / kFine;
-  }
-  return top;
+  return hist;
 }
 
 std::vector<double> smooth(const std::vector<double>& counts, double sigma) {
@@ -131,22 +85,56 @@ int brightest_mode(const std::vector<double>& h) {
 
 }  // namespace
 
-ShadowThreshold histogram_threshold(const cv::Mat& corrected, const cv::Mat& valid,
-                                    const ShadowThresholdParams& params) {
-  if (corrected.type() != CV_32FC1 || valid.type() != CV_8UC1 || corrected.size() != valid.size()) {
-    throw std::invalid_argument("shadow threshold needs a CV_32FC1 image and a CV_8UC1 mask");
+namespace detail {
+
+double fine_top(const MaskedStats& stats) {
+  const double largest = stats.largest_value();
+  if (largest <= 0.0)
+    return 0.0;
+  return std::nextafter(largest, std::numeric_limits<double>::infinity());
+}
+
+// Values below 0 count in the first bin and values at or above the top in
+// the last.
+std::vector<double> histogram_counts(const UniformHistogram& hist, const MaskedStats& stats) {
+  const int bins = hist.bins();
+  std::vector<double> counts(static_cast<size_t>(bins));
+  double inside = 0.0;
+  for (int i = 0; i < bins; ++i) {
+    counts[static_cast<size_t>(i)] = static_cast<double>(hist[i]);
+    inside += static_cast<double>(hist[i]);
   }
-  ShadowThreshold result;
-  const MaskedStats stats = masked_stats(corrected, valid);
-  const double total = stats.total;
-  if (total == 0)
-    return result;
-  const double top = value_at_percentile(corrected, valid, stats, params.range_percentile);
+  const auto total = static_cast<double>(stats.total);
+  const auto below = static_cast<double>(stats.below);
+  counts.front() += below;
+  counts.back() += std::max(0.0, total - inside - below);
+  return counts;
+}
+
+// To 1/kFineBins of the largest value.
+double value_at_percentile(const UniformHistogram& fine, const MaskedStats& stats,
+                           double fraction) {
+  const double top = fine_top(stats);
   if (top <= 0.0)
-    return result;
+    return 0.0;
+  const std::vector<double> counts = histogram_counts(fine, stats);
+  const double wanted = fraction * static_cast<double>(stats.total);
+  double seen = 0.0;
+  for (int i = 0; i < kFineBins; ++i) {
+    seen += counts[static_cast<size_t>(i)];
+    if (seen >= wanted)
+      return (i + 1) * top / kFineBins;
+  }
+  return top;
+}
+
+ShadowThreshold threshold_from_histogram(const UniformHistogram& hist, double top,
+                                         const MaskedStats& stats,
+                                         const ShadowThresholdParams& params) {
+  ShadowThreshold result;
+  const auto total = static_cast<double>(stats.total);
   result.bin_width = top / params.bins;
-  result.smoothed =
-      smooth(histogram(corrected, valid, params.bins, top, stats), params.smoothing_sigma_bins);
+  result.smoothed = smooth(histogram_counts(hist, stats), params.smoothing_sigma_bins);
   const int mode = brightest_mode(result.smoothed);
   const int peak = first_peak(result.smoothed, params.min_peak_bin_fraction * total);
   const int valley = peak >= 0 && peak < mode ? first_valley(result.smoothed, peak) : -1;
@@ -162,6 +150,28 @@ ShadowThreshold histogram_threshold(const cv::Mat& corrected, const cv::Mat& val
     result.value = params.fallback_fraction * (mode + 0.5) * result.bin_width;
   }
   return result;
+}
+
+}  // namespace detail
+
+ShadowThreshold histogram_threshold(const cv::Mat& corrected, const cv::Mat& valid,
+                                    const ShadowThresholdParams& params) {
+  if (corrected.type() != CV_32FC1 || valid.type() != CV_8UC1 || corrected.size() != valid.size()) {
+    throw std::invalid_argument("shadow threshold needs a CV_32FC1 image and a CV_8UC1 mask");
+  }
+  const detail::MaskedStats stats = masked_stats(corrected, valid);
+  if (stats.total == 0)
+    return {};
+  const double fine_top = detail::fine_top(stats);
+  const double top = fine_top <= 0.0
+                         ? 0.0
+                         : detail::value_at_percentile(
+                               masked_histogram(corrected, valid, detail::kFineBins, fine_top),
+                               stats, params.range_percentile);
+  if (top <= 0.0)
+    return {};
+  return detail::threshold_from_histogram(masked_histogram(corrected, valid, params.bins, top), top,
+                                          stats, params);
 }
 
 }  // namespace horizon::pipeline

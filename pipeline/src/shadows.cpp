@@ -10,6 +10,7 @@
 
 #include "horizon/pipeline/geometry.hpp"
 #include "regions.hpp"
+#include "threshold_parts.hpp"
 #include "uniform_histogram.hpp"
 
 namespace horizon::pipeline {
@@ -33,18 +34,37 @@ void parallel_rows(int rows, Sums& total, Body&& body) {
 }
 
 // What the first pass counts besides the per-pixel results.
+// Besides the median's histogram, the first pass counts what the ratio's
+// histogram threshold needs before its own histogram: the ratios' count,
+// sign and largest value, and the histogram of its percentile. That one's
+// range ends just above the largest ratio, which is almost always the clamp
+// (`ratio_range`): counted on that guess, and again in a pass of its own
+// when the guess was wrong.
 struct FirstPassSums {
-  explicit FirstPassSums(double ratio_range) : range(ratio_range), ratios(kMedianBins, range) {}
+  explicit FirstPassSums(double ratio_range)
+      : range(ratio_range),
+        ratios(kMedianBins, range),
+        fine(detail::kFineBins, guessed_fine_top(range)) {}
   FirstPassSums empty_like() const { return FirstPassSums(range); }
   void merge(const FirstPassSums& other) {
     known += other.known;
     no_normal += other.no_normal;
     ratios.merge(other.ratios);
+    stats.merge(other.stats);
+    fine.merge(other.fine);
+  }
+  // fine_top() when the largest ratio is the clamp.
+  static double guessed_fine_top(double ratio_range) {
+    detail::MaskedStats clamped;
+    clamped.add(static_cast<float>(ratio_range));
+    return detail::fine_top(clamped);
   }
   double range;
   std::int64_t known = 0;      // pixels with a ratio
   std::int64_t no_normal = 0;  // valid pixels without a normal
   detail::UniformHistogram ratios;
+  detail::MaskedStats stats;
+  detail::UniformHistogram fine;
 };
 
 // What the passes after the first need besides the outputs. n . l is not
@@ -64,6 +84,29 @@ struct Work {
   }
 };
 
+// n . l for a row of pixels, every pixel, valid or not: the same operations
+// as Work::cosine (lamp_ray, then Vec3f::dot from 0), in a loop without
+// branches that the compiler vectorises (shadows.cpp is built with -O3
+// -fno-math-errno, which changes no result, only lets sqrt vectorise).
+void row_cosines(const cv::Vec3d& lamp_mm, const cv::Vec2f* world, const cv::Vec3f* normal,
+                 int width, float* cosine) {
+  const auto lx = static_cast<float>(lamp_mm[0]);
+  const auto ly = static_cast<float>(lamp_mm[1]);
+  const auto dz = static_cast<float>(lamp_mm[2]);
+  const float* w = world[0].val;
+  const float* n = normal[0].val;
+  for (int col = 0; col < width; ++col) {
+    const float dx = lx - w[2 * col];
+    const float dy = ly - w[2 * col + 1];
+    const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    float dot = 0.0F;
+    dot += n[3 * col] * (dx / d);
+    dot += n[3 * col + 1] * (dy / d);
+    dot += n[3 * col + 2] * (dz / d);
+    cosine[col] = dot;
+  }
+}
+
 // Fills ratio, attached, valid and the mask of pixels whose ratio is
 // meaningful in one pass, every pixel written (no zeroing pass first), and
 // counts the ratios' histogram for their median.
@@ -74,11 +117,12 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
   const cv::Size size = image.value.size();
   const auto range = static_cast<float>(params.ratio_range);
   parallel_rows(size.height, sums, [&](const cv::Range& rows, FirstPassSums& part) {
+    std::vector<float> cosines(static_cast<size_t>(size.width));
     for (int row = rows.start; row < rows.end; ++row) {
+      row_cosines(lamp_mm, world_mm.ptr<cv::Vec2f>(row), maps.normals.ptr<cv::Vec3f>(row),
+                  size.width, cosines.data());
       const float* value = image.value.ptr<float>(row);
-      const cv::Vec2f* world = world_mm.ptr<cv::Vec2f>(row);
       const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
-      const cv::Vec3f* normal = maps.normals.ptr<cv::Vec3f>(row);
       const float* albedo = maps.albedo.ptr<float>(row);
       const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
       float* ratio = out.ratio.ptr<float>(row);
@@ -96,8 +140,7 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
         part.no_normal += no_normal ? 1 : 0;
         if (!image_ok[col] || !normal_ok[col])
           continue;
-        const LampRay ray = lamp_ray(lamp_mm, world[col][0], world[col][1]);
-        const float cosine = normal[col].dot(ray.direction);
+        const float cosine = cosines[static_cast<size_t>(col)];
         if (cosine <= params.attached_max_cosine) {
           attached[col] = kOn;
           valid[col] = kOn;
@@ -109,6 +152,8 @@ void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
         valid[col] = kOn;
         ++part.known;
         part.ratios.add(ratio[col]);
+        part.stats.add(ratio[col]);
+        part.fine.add(ratio[col]);
       }
     }
   });
@@ -129,20 +174,54 @@ double histogram_median(const detail::UniformHistogram& hist, double top, double
   return top;
 }
 
+// The ambient's histogram and the ratio threshold's (over [0, ratio_top)).
 struct AmbientSums {
-  explicit AmbientSums(double lit_level) : top(lit_level), values(kMedianBins, top) {}
-  AmbientSums empty_like() const { return AmbientSums(top); }
-  void merge(const AmbientSums& other) { values.merge(other.values); }
+  AmbientSums(double lit_level, int ratio_bins, double ratio_top)
+      : top(lit_level),
+        ratios_top(ratio_top),
+        values(kMedianBins, top),
+        ratios(ratio_bins, ratio_top) {}
+  AmbientSums empty_like() const { return {top, ratios.bins(), ratios_top}; }
+  void merge(const AmbientSums& other) {
+    values.merge(other.values);
+    ratios.merge(other.ratios);
+  }
   double top;
+  double ratios_top;
   detail::UniformHistogram values;
+  detail::UniformHistogram ratios;
 };
+
+// The top of the ratio threshold's histogram (histogram_threshold's
+// percentile), from the first pass's counts; 0 when there is none.
+double ratio_histogram_top(const Work& work, const FirstPassSums& first,
+                           const ShadowThresholdParams& params, const cv::Mat& ratio) {
+  const double fine_top = detail::fine_top(first.stats);
+  if (first.stats.total == 0 || fine_top <= 0.0)
+    return 0.0;
+  if (fine_top == FirstPassSums::guessed_fine_top(first.range))
+    return detail::value_at_percentile(first.fine, first.stats, params.range_percentile);
+  // The largest ratio is below the clamp: its histogram in a pass of its own.
+  detail::UniformHistogram fine(detail::kFineBins, fine_top);
+  for (int row = 0; row < ratio.rows; ++row) {
+    const float* r = ratio.ptr<float>(row);
+    const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+    for (int col = 0; col < ratio.cols; ++col) {
+      if (ok[col])
+        fine.add(r[col]);
+    }
+  }
+  return detail::value_at_percentile(fine, first.stats, params.range_percentile);
+}
 
 // The lit level (the median ratio: 1 when the normals fit) and the light that
 // reaches shadows (stray light and interreflection, in units of the albedo:
 // the median of ratio x n.l over pixels clearly in shadow while facing the
-// lamp). Without enough such pixels the ambient is unknown (negative).
-void measure_levels(const Work& work, const FirstPassSums& first, const ShadowParams& params,
-                    LampShadows& out) {
+// lamp). Without enough such pixels the ambient is unknown (negative). The
+// same pass counts the ratio threshold's histogram, returned.
+detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& first,
+                                        const ShadowParams& params, double ratio_top,
+                                        LampShadows& out) {
   const double known = static_cast<double>(first.known);
   const double lit = histogram_median(first.ratios, params.ratio_range, 1.0);
   out.lit_level = lit > 0.0 ? lit : 1.0;
@@ -150,13 +229,18 @@ void measure_levels(const Work& work, const FirstPassSums& first, const ShadowPa
   // with a scalar.
   const auto min_cosine = static_cast<float>(params.ambient_min_cosine);
   const auto dark = static_cast<float>(0.5 * out.lit_level);
-  AmbientSums sums(out.lit_level);
+  AmbientSums sums(out.lit_level, params.ratio_histogram.bins, ratio_top);
+  const bool count_ratios = ratio_top > 0.0;
   parallel_rows(out.ratio.rows, sums, [&](const cv::Range& rows, AmbientSums& part) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
       const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
       for (int col = 0; col < out.ratio.cols; ++col) {
-        if (!ok[col] || !(r[col] < dark))
+        if (!ok[col])
+          continue;
+        if (count_ratios)
+          part.ratios.add(r[col]);
+        if (!(r[col] < dark))
           continue;
         const float c = work.cosine(row, col);
         if (c >= min_cosine)
@@ -166,16 +250,21 @@ void measure_levels(const Work& work, const FirstPassSums& first, const ShadowPa
   });
   out.ambient = histogram_median(sums.values, out.lit_level,
                                  std::max(1.0, params.min_shadow_fraction * known));
+  return sums.ratios;
 }
 
 // The paper's histogram minimisation on the ratio when it finds a clear,
 // plausible valley. Otherwise halfway between the lit level and the shadow
 // level of a pixel that sees the lamp at the bench's typical n . l of
 // cos 45 degrees, or `fallback_ratio` of the lit level when the ambient is
-// unknown.
-void choose_ratio_threshold(const cv::Mat& has_ratio, const ShadowParams& params,
-                            LampShadows& out) {
-  out.ratio_histogram = histogram_threshold(out.ratio, has_ratio, params.ratio_histogram);
+// unknown. The histogram is histogram_threshold's, counted in the passes
+// above (the same threshold as histogram_threshold(ratio, has_ratio)).
+void choose_ratio_threshold(const FirstPassSums& first, const detail::UniformHistogram& ratios,
+                            double ratio_top, const ShadowParams& params, LampShadows& out) {
+  out.ratio_histogram =
+      ratio_top > 0.0
+          ? detail::threshold_from_histogram(ratios, ratio_top, first.stats, params.ratio_histogram)
+          : ShadowThreshold{};
   const ShadowThreshold& t = out.ratio_histogram;
   out.ratio_from_histogram =
       t.from_histogram && t.value >= params.min_ratio && t.value <= params.max_ratio;
@@ -267,8 +356,9 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
   work.lamp_mm = lamp_mm;
   FirstPassSums first(params.ratio_range);
   predict_and_compare(image, maps, lamp_mm, world_mm, params, out, work, first);
-  measure_levels(work, first, params, out);
-  choose_ratio_threshold(work.has_ratio, params, out);
+  const double ratio_top = ratio_histogram_top(work, first, params.ratio_histogram, out.ratio);
+  const detail::UniformHistogram ratios = measure_levels(work, first, params, ratio_top, out);
+  choose_ratio_threshold(first, ratios, ratio_top, params, out);
 
   // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
   // anyway) the paper's grey-level threshold decides.

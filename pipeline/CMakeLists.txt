@@ -19,5 +19,5 @@ set_source_files_properties(src/normals.cpp src/reference.cpp
 # Shadow detection's first pass computes every pixel's lamp direction (a
 # square root and three divides) in a branch-free loop; -fno-math-errno lets
 # GCC vectorise its sqrt (errno is never read; no result changes).
-set_source_files_properties(src/shadows.cpp PROPERTIES
+set_source_files_properties(src/shadow_first_pass.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3;-fno-math-errno>")

@@ -10,6 +10,7 @@
 
 #include "horizon/pipeline/geometry.hpp"
 #include "regions.hpp"
+#include "shadow_first_pass.hpp"
 #include "threshold_parts.hpp"
 #include "uniform_histogram.hpp"
 
@@ -17,147 +18,12 @@ namespace horizon::pipeline {
 namespace {
 
 constexpr std::uint8_t kOn = 255;
-constexpr int kMedianBins = 4096;
 
-// Runs body(rows, sums) on OpenCV's workers, each range with its own sums,
-// merged into `total` as the ranges finish (histograms per worker instead of
-// one calcHist pass over the whole image each).
-template <typename Sums, typename Body>
-void parallel_rows(int rows, Sums& total, Body&& body) {
-  std::mutex merging;
-  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
-    Sums sums = total.empty_like();
-    body(range, sums);
-    const std::lock_guard<std::mutex> lock(merging);
-    total.merge(sums);
-  });
-}
-
-// What the first pass counts besides the per-pixel results.
-// Besides the median's histogram, the first pass counts what the ratio's
-// histogram threshold needs before its own histogram: the ratios' count,
-// sign and largest value, and the histogram of its percentile. That one's
-// range ends just above the largest ratio, which is almost always the clamp
-// (`ratio_range`): counted on that guess, and again in a pass of its own
-// when the guess was wrong.
-struct FirstPassSums {
-  explicit FirstPassSums(double ratio_range)
-      : range(ratio_range),
-        ratios(kMedianBins, range),
-        fine(detail::kFineBins, guessed_fine_top(range)) {}
-  FirstPassSums empty_like() const { return FirstPassSums(range); }
-  void merge(const FirstPassSums& other) {
-    known += other.known;
-    no_normal += other.no_normal;
-    ratios.merge(other.ratios);
-    stats.merge(other.stats);
-    fine.merge(other.fine);
-  }
-  // fine_top() when the largest ratio is the clamp.
-  static double guessed_fine_top(double ratio_range) {
-    detail::MaskedStats clamped;
-    clamped.add(static_cast<float>(ratio_range));
-    return detail::fine_top(clamped);
-  }
-  double range;
-  std::int64_t known = 0;      // pixels with a ratio
-  std::int64_t no_normal = 0;  // valid pixels without a normal
-  detail::UniformHistogram ratios;
-  detail::MaskedStats stats;
-  detail::UniformHistogram fine;
-};
-
-// What the passes after the first need besides the outputs. n . l is not
-// kept per pixel (a full-size float image, fresh memory for every lamp): the
-// later passes need it only at the few dark or grazing pixels and compute it
-// again there, the same way, so it is the same value.
-struct Work {
-  cv::Mat has_ratio;  // CV_8UC1: 255 where the ratio is meaningful
-  const cv::Mat* world_mm = nullptr;
-  const NormalMaps* maps = nullptr;
-  cv::Vec3d lamp_mm;
-
-  float cosine(int row, int col) const {
-    const cv::Vec2f& world = world_mm->ptr<cv::Vec2f>(row)[col];
-    const LampRay ray = lamp_ray(lamp_mm, world[0], world[1]);
-    return maps->normals.ptr<cv::Vec3f>(row)[col].dot(ray.direction);
-  }
-};
-
-// n . l for a row of pixels, every pixel, valid or not: the same operations
-// as Work::cosine (lamp_ray, then Vec3f::dot from 0), in a loop without
-// branches that the compiler vectorises (shadows.cpp is built with -O3
-// -fno-math-errno, which changes no result, only lets sqrt vectorise).
-void row_cosines(const cv::Vec3d& lamp_mm, const cv::Vec2f* world, const cv::Vec3f* normal,
-                 int width, float* cosine) {
-  const auto lx = static_cast<float>(lamp_mm[0]);
-  const auto ly = static_cast<float>(lamp_mm[1]);
-  const auto dz = static_cast<float>(lamp_mm[2]);
-  const float* w = world[0].val;
-  const float* n = normal[0].val;
-  for (int col = 0; col < width; ++col) {
-    const float dx = lx - w[2 * col];
-    const float dy = ly - w[2 * col + 1];
-    const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    float dot = 0.0F;
-    dot += n[3 * col] * (dx / d);
-    dot += n[3 * col + 1] * (dy / d);
-    dot += n[3 * col + 2] * (dz / d);
-    cosine[col] = dot;
-  }
-}
-
-// Fills ratio, attached, valid and the mask of pixels whose ratio is
-// meaningful in one pass, every pixel written (no zeroing pass first), and
-// counts the ratios' histogram for their median.
-void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
-                         const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
-                         const ShadowParams& params, LampShadows& out, Work& work,
-                         FirstPassSums& sums) {
-  const cv::Size size = image.value.size();
-  const auto range = static_cast<float>(params.ratio_range);
-  parallel_rows(size.height, sums, [&](const cv::Range& rows, FirstPassSums& part) {
-    std::vector<float> cosines(static_cast<size_t>(size.width));
-    for (int row = rows.start; row < rows.end; ++row) {
-      row_cosines(lamp_mm, world_mm.ptr<cv::Vec2f>(row), maps.normals.ptr<cv::Vec3f>(row),
-                  size.width, cosines.data());
-      const float* value = image.value.ptr<float>(row);
-      const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
-      const float* albedo = maps.albedo.ptr<float>(row);
-      const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
-      float* ratio = out.ratio.ptr<float>(row);
-      std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
-      std::uint8_t* valid = out.valid.ptr<std::uint8_t>(row);
-      std::uint8_t* known = work.has_ratio.ptr<std::uint8_t>(row);
-      for (int col = 0; col < size.width; ++col) {
-        ratio[col] = 0.0F;
-        attached[col] = 0;
-        known[col] = 0;
-        // Pixels without a normal are classified by grey level (bitwise, as
-        // the masks were combined before).
-        const auto no_normal = static_cast<std::uint8_t>(image_ok[col] & ~normal_ok[col]);
-        valid[col] = no_normal;
-        part.no_normal += no_normal ? 1 : 0;
-        if (!image_ok[col] || !normal_ok[col])
-          continue;
-        const float cosine = cosines[static_cast<size_t>(col)];
-        if (cosine <= params.attached_max_cosine) {
-          attached[col] = kOn;
-          valid[col] = kOn;
-          continue;
-        }
-        const float predicted = albedo[col] * cosine;
-        ratio[col] = std::min(value[col] / predicted, range);
-        known[col] = kOn;
-        valid[col] = kOn;
-        ++part.known;
-        part.ratios.add(ratio[col]);
-        part.stats.add(ratio[col]);
-        part.fine.add(ratio[col]);
-      }
-    }
-  });
-}
+using detail::FirstPassSums;
+using detail::kMedianBins;
+using detail::parallel_rows;
+using detail::predict_and_compare;
+using detail::Work;
 
 // The median of a histogram's values over [0, top) (bin centres, to
 // 1/bins of `top`); -1 when fewer than `at_least` values fell in it.
@@ -356,6 +222,7 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
   work.lamp_mm = lamp_mm;
   FirstPassSums first(params.ratio_range);
   predict_and_compare(image, maps, lamp_mm, world_mm, params, out, work, first);
+  first.finish();
   const double ratio_top = ratio_histogram_top(work, first, params.ratio_histogram, out.ratio);
   const detail::UniformHistogram ratios = measure_levels(work, first, params, ratio_top, out);
   choose_ratio_threshold(first, ratios, ratio_top, params, out);

@@ -34,6 +34,20 @@ class UniformHistogram {
       counts_[i] += other.counts_[i];
   }
 
+  // Whether `coarse` bins are exactly pairs of this one's bins: the same top
+  // and half the scale (a power-of-two factor, so v * scale differs by
+  // exactly that factor and the floors agree).
+  bool pairs_into(const UniformHistogram& coarse) const {
+    return top_ == coarse.top_ && scale_ == 2.0 * coarse.scale_ &&
+           counts_.size() == 2 * coarse.counts_.size();
+  }
+  // Adds this histogram's counts into `coarse`, bin pairs summed
+  // (pairs_into(coarse) must hold).
+  void add_pairs_to(UniformHistogram& coarse) const {
+    for (size_t i = 0; i < coarse.counts_.size(); ++i)
+      coarse.counts_[i] += counts_[2 * i] + counts_[2 * i + 1];
+  }
+
   int bins() const { return static_cast<int>(counts_.size()); }
   std::int64_t operator[](int i) const { return counts_[static_cast<size_t>(i)]; }
   std::int64_t total() const {

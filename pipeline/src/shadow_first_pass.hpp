@@ -1,0 +1,106 @@
+#pragma once
+
+// Shadow detection's first pass (shadows.cpp): per pixel the ratio of the
+// observed value to what the normal and albedo predict, the attached shadow
+// and the validity, with the counts the later passes and the ratio's
+// histogram threshold need. In a file of its own, built with the flags that
+// let its lamp-direction loop vectorise (pipeline/CMakeLists.txt).
+
+#include <cstdint>
+#include <mutex>
+#include <opencv2/core.hpp>
+
+#include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/shadows.hpp"
+#include "threshold_parts.hpp"
+#include "uniform_histogram.hpp"
+
+namespace horizon::pipeline::detail {
+
+constexpr int kMedianBins = 4096;
+
+// Runs body(rows, sums) on OpenCV's workers, each range with its own sums,
+// merged into `total` as the ranges finish (histograms per worker instead of
+// one calcHist pass over the whole image each).
+template <typename Sums, typename Body>
+void parallel_rows(int rows, Sums& total, Body&& body) {
+  std::mutex merging;
+  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+    Sums sums = total.empty_like();
+    body(range, sums);
+    const std::lock_guard<std::mutex> lock(merging);
+    total.merge(sums);
+  });
+}
+
+// Besides the median's histogram, the first pass counts what the ratio's
+// histogram threshold needs before its own histogram: the ratios' count,
+// sign and largest value, and the histogram of its percentile. That one's
+// range ends just above the largest ratio, which is almost always the clamp
+// (`ratio_range`): counted on that guess, and again in a pass of its own
+// when the guess was wrong.
+struct FirstPassSums {
+  explicit FirstPassSums(double ratio_range)
+      : range(ratio_range), ratios(kMedianBins, range), fine(kFineBins, guessed_fine_top(range)) {}
+  FirstPassSums empty_like() const { return FirstPassSums(range); }
+  // With the standard bins the median's histogram is the percentile's with
+  // bin pairs summed: one histogram counted per pixel instead of two.
+  bool median_from_fine() const { return fine.pairs_into(ratios); }
+  void add(float ratio) {
+    if (!median_from_fine())
+      ratios.add(ratio);
+    stats.add(ratio);
+    fine.add(ratio);
+  }
+  // Completes the median's histogram once every worker's counts are merged.
+  void finish() {
+    if (median_from_fine())
+      fine.add_pairs_to(ratios);
+  }
+  void merge(const FirstPassSums& other) {
+    known += other.known;
+    no_normal += other.no_normal;
+    ratios.merge(other.ratios);
+    stats.merge(other.stats);
+    fine.merge(other.fine);
+  }
+  // fine_top() when the largest ratio is the clamp.
+  static double guessed_fine_top(double ratio_range) {
+    MaskedStats clamped;
+    clamped.add(static_cast<float>(ratio_range));
+    return fine_top(clamped);
+  }
+  double range;
+  std::int64_t known = 0;      // pixels with a ratio
+  std::int64_t no_normal = 0;  // valid pixels without a normal
+  UniformHistogram ratios;
+  MaskedStats stats;
+  UniformHistogram fine;
+};
+
+// What the passes after the first need besides the outputs. n . l is not
+// kept per pixel (a full-size float image, fresh memory for every lamp): the
+// later passes need it only at the few dark or grazing pixels and compute it
+// again there, the same way, so it is the same value.
+struct Work {
+  cv::Mat has_ratio;  // CV_8UC1: 255 where the ratio is meaningful
+  const cv::Mat* world_mm = nullptr;
+  const NormalMaps* maps = nullptr;
+  cv::Vec3d lamp_mm;
+
+  float cosine(int row, int col) const {
+    const cv::Vec2f& world = world_mm->ptr<cv::Vec2f>(row)[col];
+    const LampRay ray = lamp_ray(lamp_mm, world[0], world[1]);
+    return maps->normals.ptr<cv::Vec3f>(row)[col].dot(ray.direction);
+  }
+};
+
+// Fills ratio, attached, valid and the mask of pixels whose ratio is
+// meaningful in one pass, every pixel written (no zeroing pass first), and
+// counts the ratios' histogram for their median.
+void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
+                         const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
+                         const ShadowParams& params, LampShadows& out, Work& work,
+                         FirstPassSums& sums);
+
+}  // namespace horizon::pipeline::detail

@@ -182,12 +182,13 @@ class LineState {
   // pixel (the grown ridge pixels on the lamp's side) does not shadow it.
   // A ridge whose horizon has fallen below kLowest is forgotten, which keeps
   // the per-pixel work to the few ridges that still matter.
-  float elevation_deg(cv::Point2d here, cv::Point2d toward) {
+  // `here` is the pixel's world position in float, as world_positions gives it.
+  float elevation_deg(const cv::Vec2f& here, cv::Point2d toward) {
     float best = 0.0F;
     for (size_t i = 0; i < ridges_.size();) {
       const Ridge& r = ridges_[i];
-      const float dx = r.point[0] - static_cast<float>(here.x);
-      const float dy = r.point[1] - static_cast<float>(here.y);
+      const float dx = r.point[0] - here[0];
+      const float dy = r.point[1] - here[1];
       const float d = std::sqrt(dx * dx + dy * dy);
       if (r.height < kLowestTangent * d) {
         ridges_.erase(ridges_.begin() + static_cast<std::ptrdiff_t>(i));
@@ -218,8 +219,8 @@ cv::Point2d pixel_step(const cv::Matx33d& px_to_mm, cv::Size size, double azimut
 // One horizon map by sweeps: every line parallel to the direction is walked
 // from the lamp's side of the image away from it, so the nearest ridge toward
 // the lamp is always the last one met.
-cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
-              HorizonParams::Rule rule) {
+cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, const cv::Mat& world_mm,
+              double azimuth_deg, HorizonParams::Rule rule) {
   const cv::Point2d toward = pixel_step(px_to_mm, e.valid.size(), azimuth_deg);
   const cv::Point2d world(std::sin(azimuth_deg / kDegrees), std::cos(azimuth_deg / kDegrees));
   const cv::Size size = e.valid.size();
@@ -263,8 +264,7 @@ cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
             state.stop();
           }
           if (!state.empty())
-            out.at<float>(row, col) =
-                state.elevation_deg(pixel_to_world(px_to_mm, col, row), world);
+            out.at<float>(row, col) = state.elevation_deg(world_mm.at<cv::Vec2f>(row, col), world);
         }
       }
     }
@@ -275,7 +275,7 @@ cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, double azimuth_deg,
 // Makes the maps agree with what each lamp's image showed at each pixel,
 // interpolated toward that lamp the way relighting interpolates them.
 void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
-                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Mat& world_mm,
                         double margin_deg) {
   const cv::Size size = maps[0].elevation_deg.size();
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
@@ -294,7 +294,7 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
           highest = std::max(highest, h[static_cast<size_t>(k)][col]);
         // The world position and the highest horizon's sine only where a
         // lamp's observation has to be checked (most pixels need neither).
-        cv::Point2d p;
+        cv::Vec2f p;
         double highest_sine = 0.0;
         bool prepared = false;
         for (int k = 0; k < kDirections; ++k) {
@@ -307,13 +307,12 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
           if (!cast && !lit)
             continue;
           if (!prepared) {
-            p = pixel_to_world(px_to_mm, col, row);
+            p = world_mm.ptr<cv::Vec2f>(row)[col];
             // A lit pixel whose every horizon is below its lamp needs nothing.
             highest_sine = std::sin((highest + margin_deg) / kDegrees);
             prepared = true;
           }
-          const LampRay ray = lamp_ray(lamps_mm[static_cast<size_t>(k)], static_cast<float>(p.x),
-                                       static_cast<float>(p.y));
+          const LampRay ray = lamp_ray(lamps_mm[static_cast<size_t>(k)], p[0], p[1]);
           if (lit && highest_sine < ray.direction[2])
             continue;
           const double elevation = std::asin(ray.direction[2]) * kDegrees;
@@ -352,18 +351,21 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
       lamps_mm.size() != kDirections)
     throw std::invalid_argument("horizon maps need the shadows and ridges of all eight lamps");
   std::vector<HorizonMap> maps(kDirections);
+  // Every direction's sweep needs the world position of most pixels: once.
+  const cv::Mat world_mm = world_positions(px_to_mm, shadows[0].shadow.size());
   // One direction per worker: each direction's events are built serially.
   cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {
     for (int k = range.start; k < range.end; ++k) {
       const StandardDirection& direction = kStandardDirections[static_cast<size_t>(k)];
       const Events events = direction_events(k, shadows, ridges, params);
-      maps[static_cast<size_t>(k)] = {direction.name, direction.azimuth_deg,
-                                      sweep(events, px_to_mm, direction.azimuth_deg, params.rule),
-                                      "", nlohmann::json::object()};
+      maps[static_cast<size_t>(k)] = {
+          direction.name, direction.azimuth_deg,
+          sweep(events, px_to_mm, world_mm, direction.azimuth_deg, params.rule), "",
+          nlohmann::json::object()};
     }
   });
   if (params.agree_with_shadows)
-    agree_with_shadows(maps, shadows, lamps_mm, px_to_mm, params.agreement_margin_deg);
+    agree_with_shadows(maps, shadows, lamps_mm, world_mm, params.agreement_margin_deg);
   return maps;
 }
 

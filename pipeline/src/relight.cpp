@@ -268,4 +268,11 @@ RelitImage relight(const Maps& maps, const RelightLight& light, const RelightPar
   return out;
 }
 
+cv::Mat relit_to_16bit(const cv::Mat& radiance) {
+  cv::Mat stored;
+  // convertTo rounds to nearest and saturates to [0, 65535].
+  radiance.convertTo(stored, CV_16U, kRelitWhiteLevel * 65535.0);
+  return stored;
+}
+
 }  // namespace horizon::pipeline

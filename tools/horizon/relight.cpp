@@ -29,9 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Radiance 1 (albedo 1 at normal incidence) is written as this fraction of 65535.
-constexpr double kWhiteLevel = 0.8;
-
 struct RelightOptions {
   fs::path maps;
   std::optional<double> azimuth_deg;
@@ -114,13 +111,7 @@ pipeline::RelightLight light_of(const RelightOptions& options) {
 }
 
 std::vector<unsigned char> encode(const pipeline::RelitImage& image, bool mask) {
-  cv::Mat stored;
-  if (mask) {
-    stored = image.cast_shadow;
-  } else {
-    // convertTo rounds to nearest and saturates to [0, 65535].
-    image.radiance.convertTo(stored, CV_16U, kWhiteLevel * 65535.0);
-  }
+  const cv::Mat stored = mask ? image.cast_shadow : pipeline::relit_to_16bit(image.radiance);
   std::vector<unsigned char> bytes;
   if (!cv::imencode(".png", stored, bytes)) {
     throw std::runtime_error("could not encode the image as PNG");

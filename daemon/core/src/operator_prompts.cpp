@@ -1,5 +1,6 @@
 #include "horizon/daemon/operator_prompts.hpp"
 
+#include <algorithm>
 #include <thread>
 
 namespace horizon::daemon {
@@ -24,7 +25,8 @@ OperatorPrompts::OperatorPrompts(EventBus& events, drivers::OperatorInput* butto
     : events_(events), button_(button) {}
 
 PromptOutcome OperatorPrompts::ask(const std::string& kind, const std::string& message,
-                                   std::chrono::milliseconds timeout, std::stop_token stop) {
+                                   std::chrono::milliseconds timeout, std::stop_token stop,
+                                   const PromptTick& tick) {
   Prompt prompt;
   {
     const std::lock_guard lock(mutex_);
@@ -32,7 +34,7 @@ PromptOutcome OperatorPrompts::ask(const std::string& kind, const std::string& m
     pending_ = prompt;
   }
   events_.publish("prompt", {{"id", prompt.id}, {"kind", kind}, {"message", message}});
-  const PromptOutcome outcome = wait(prompt.id, timeout, std::move(stop));
+  const PromptOutcome outcome = wait(prompt.id, timeout, std::move(stop), tick);
   {
     const std::lock_guard lock(mutex_);
     pending_.reset();
@@ -43,7 +45,7 @@ PromptOutcome OperatorPrompts::ask(const std::string& kind, const std::string& m
 }
 
 PromptOutcome OperatorPrompts::wait(std::uint64_t id, std::chrono::milliseconds timeout,
-                                    std::stop_token stop) {
+                                    std::stop_token stop, const PromptTick& tick) {
   // The button is read by its own thread, stopped as soon as the prompt ends.
   std::jthread button_reader;
   if (button_ != nullptr) {
@@ -53,8 +55,21 @@ PromptOutcome OperatorPrompts::wait(std::uint64_t id, std::chrono::milliseconds 
       }
     });
   }
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline = Clock::now() + timeout;
   std::unique_lock lock(mutex_);
-  const bool answered = changed_.wait_for(lock, stop, timeout, [&] { return answered_ == id; });
+  bool answered = false;
+  for (;;) {
+    const Clock::time_point until =
+        tick.call ? std::min(deadline, Clock::now() + tick.interval) : deadline;
+    answered = changed_.wait_until(lock, stop, until, [&] { return answered_ == id; });
+    if (answered || stop.stop_requested() || Clock::now() >= deadline) {
+      break;
+    }
+    lock.unlock();
+    tick.call();
+    lock.lock();
+  }
   lock.unlock();
   button_reader.request_stop();
   if (answered) {

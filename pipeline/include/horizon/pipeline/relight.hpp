@@ -45,4 +45,13 @@ cv::Mat horizon_toward(const Maps& maps, double azimuth_deg);
 // standard direction, or the light is below the plane.
 RelitImage relight(const Maps& maps, const RelightLight& light, const RelightParams& params = {});
 
+// A relit image is stored with radiance 1 (albedo 1 lit head-on) at this
+// fraction of full scale, leaving headroom for brighter albedos.
+inline constexpr double kRelitWhiteLevel = 0.8;
+
+// The radiance of a relit image as 16-bit grey (CV_16UC1) at kRelitWhiteLevel,
+// rounded to nearest and saturated to [0, 65535]: what `horizon relight` and
+// the daemon's preview write.
+cv::Mat relit_to_16bit(const cv::Mat& radiance);
+
 }  // namespace horizon::pipeline

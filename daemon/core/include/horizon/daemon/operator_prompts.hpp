@@ -7,6 +7,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <stop_token>
@@ -25,6 +26,13 @@ struct Prompt {
 
 enum class PromptOutcome { Continue, Cancelled, TimedOut };
 
+// Called on the waiting thread every `interval` while a prompt waits, so the
+// daemon's watchdog heartbeat keeps coming while the operator takes their time.
+struct PromptTick {
+  std::chrono::milliseconds interval{1000};
+  std::function<void()> call;  // empty: no tick
+};
+
 class OperatorPrompts {
  public:
   // `button` may be null (no operator controls on the bench).
@@ -33,7 +41,8 @@ class OperatorPrompts {
   // Publishes a "prompt" event and blocks until the prompt is answered, `stop`
   // is requested or `timeout` passes; then publishes "prompt_closed".
   PromptOutcome ask(const std::string& kind, const std::string& message,
-                    std::chrono::milliseconds timeout, std::stop_token stop);
+                    std::chrono::milliseconds timeout, std::stop_token stop,
+                    const PromptTick& tick = {});
 
   // The API's answer. With an id it must be the pending prompt's, so a stale
   // browser tab cannot answer a newer question; false when nothing matched.
@@ -42,7 +51,8 @@ class OperatorPrompts {
   std::optional<Prompt> pending() const;
 
  private:
-  PromptOutcome wait(std::uint64_t id, std::chrono::milliseconds timeout, std::stop_token stop);
+  PromptOutcome wait(std::uint64_t id, std::chrono::milliseconds timeout, std::stop_token stop,
+                     const PromptTick& tick);
 
   EventBus& events_;
   drivers::OperatorInput* button_;

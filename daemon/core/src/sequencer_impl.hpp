@@ -1,0 +1,107 @@
+#pragma once
+
+// The sequencer's insides, shared by its source files: the worker thread and
+// its one job slot, the status the API reads, and the events it publishes.
+// Locking: `mutex` guards the status and the job slot only; nothing holds it
+// across a lamp, a frame, a store write or the pipeline, so status() never
+// waits for the bench.
+
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <thread>
+
+#include "horizon/daemon/sequencer.hpp"
+
+namespace horizon::daemon {
+
+// A job that ended for a reason of the sequencer's own rather than the
+// camera's, the relays' or the store's: "calibration_check_failed",
+// "pipeline_failed", "prompt_timed_out", "cancelled".
+class JobFailure : public std::runtime_error {
+ public:
+  JobFailure(std::string code, const std::string& message,
+             nlohmann::json checks = nlohmann::json::object())
+      : std::runtime_error(message), code_(std::move(code)), checks_(std::move(checks)) {}
+  const std::string& code() const { return code_; }
+  // What a failed calibration measured, kept with the failed set.
+  const nlohmann::json& checks() const { return checks_; }
+
+ private:
+  std::string code_;
+  nlohmann::json checks_;
+};
+
+struct QueuedJob {
+  JobKind kind = JobKind::Capture;
+  std::string id;
+  std::stop_token stop;
+};
+
+// What a job reports as it goes: the moving part of SequencerStatus.
+struct JobProgress {
+  std::string state;  // "waiting_for_operator", "capturing", "processing"
+  std::string step;
+  std::string lamp;
+  int images_done = 0;
+  int images_total = 0;
+  double fraction = 0.0;
+};
+
+// Sequencer::Impl, under a name the jobs' files can use (Impl is private).
+class SequencerCore {
+ public:
+  SequencerCore(SequencerParts parts_in, SequencerSettings settings_in, TargetPlacer placer_in,
+                std::function<void()> heartbeat_in);
+
+  // ---- the API's side (any thread) ----------------------------------------
+  // Claims the job slot for a job about to be created in the store: throws
+  // SequencerRefusal("busy") when a job is claimed, queued or running.
+  std::stop_token reserve();
+  // Gives the slot back when the store refused the job.
+  void release();
+  // Hands a created job to the worker.
+  void queue(QueuedJob job);
+  bool cancel();
+  SequencerStatus status() const;
+  bool wait_idle(std::chrono::milliseconds timeout) const;
+
+  // ---- the worker's side --------------------------------------------------
+  void run(std::stop_token stop);
+  // Calls the heartbeat when it is due (at most every heartbeat_interval / 4).
+  void beat();
+  void report(const JobProgress& progress);
+  void warn(const std::string& message);
+
+  SequencerParts parts;
+  SequencerSettings settings;
+  TargetPlacer placer;
+  std::function<void()> heartbeat;
+
+ private:
+  void run_job(const QueuedJob& job);
+  void begin(const QueuedJob& job);
+  void end(const QueuedJob& job, const std::string& state, const std::optional<Failure>& failure,
+           const std::string& lamp);
+  void publish_state(const SequencerStatus& status);
+  std::chrono::milliseconds idle_wake() const;
+
+  mutable std::mutex mutex_;
+  mutable std::condition_variable_any changed_;
+  SequencerStatus status_;
+  bool claimed_ = false;  // from reserve() until the job has ended
+  std::optional<QueuedJob> queued_;
+  std::stop_source job_stop_;
+  std::chrono::steady_clock::time_point last_beat_{};
+  std::jthread worker_;  // last: it starts once everything above exists
+};
+
+struct Sequencer::Impl final : SequencerCore {
+  using SequencerCore::SequencerCore;
+};
+
+}  // namespace horizon::daemon

@@ -1,0 +1,164 @@
+// The end of a capture: the pipeline in process, the maps folder and its
+// relit preview staged beside the session's maps/ and renamed into place (a
+// reader never sees a half-written maps folder), then the session complete.
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <iterator>
+#include <opencv2/imgcodecs.hpp>
+#include <system_error>
+
+#include "horizon/daemon/store/store_error.hpp"
+#include "horizon/pipeline/io/atomic_file.hpp"
+#include "horizon/pipeline/io/sha256.hpp"
+#include "horizon/pipeline/relight.hpp"
+#include "sequencer_job.hpp"
+
+namespace horizon::daemon {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPreviewFile = "preview.png";
+
+// An image the store recorded, read back and checked against its sha256.
+cv::Mat read_stored(const fs::path& folder, const pipeline::ImageRef& ref) {
+  const fs::path file = folder / ref.file;
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                         std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) {
+    throw StoreError(StoreErrorCode::Unreadable, "cannot read " + file.string());
+  }
+  if (pipeline::sha256_hex(bytes) != ref.sha256) {
+    throw StoreError(StoreErrorCode::Unreadable,
+                     file.string() + " no longer matches its sha256 in session.json");
+  }
+  cv::Mat image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  if (image.empty()) {
+    throw StoreError(StoreErrorCode::Unreadable, file.string() + " is not a readable image");
+  }
+  return image;
+}
+
+// The session as the pipeline takes it: what this job captured from memory,
+// the rest (the calibration's images, earlier targets) from the folder.
+pipeline::Session session_of(JobContext& job, CapturedSet captured) {
+  pipeline::Session session;
+  session.folder = job.store().session_folder(job.id());
+  session.manifest = job.store().session_manifest(job.id());
+  const pipeline::SessionManifest& manifest = session.manifest;
+  pipeline::SessionImages& images = session.images;
+  for (const auto& [lamp, ref] : manifest.white) {
+    images.white[lamp] = read_stored(session.folder, ref);
+  }
+  if (manifest.geometry.checkerboard) {
+    const pipeline::CheckerboardGeometry& board = *manifest.geometry.checkerboard;
+    images.checkerboard = read_stored(session.folder, {board.image, board.sha256});
+  }
+  for (const auto& [lamp, ref] : manifest.target) {
+    const auto in_memory = captured.target.find(lamp);
+    images.target[lamp] = in_memory != captured.target.end() ? std::move(in_memory->second)
+                                                             : read_stored(session.folder, ref);
+  }
+  if (manifest.dark) {
+    images.dark = !captured.dark.empty() ? std::move(captured.dark)
+                                         : read_stored(session.folder, *manifest.dark);
+  }
+  return session;
+}
+
+void fsync_folder(const fs::path& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) {
+    throw std::system_error(errno, std::generic_category(), "cannot open " + folder.string());
+  }
+  const int result = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (result != 0) {
+    throw std::system_error(error, std::generic_category(), "cannot fsync " + folder.string());
+  }
+}
+
+void write_preview(const fs::path& folder, const pipeline::Maps& maps,
+                   const PreviewLight& preview) {
+  pipeline::RelightLight light;
+  light.kind = pipeline::RelightLight::Kind::directional;
+  light.azimuth_deg = preview.azimuth_deg;
+  light.elevation_deg = preview.elevation_deg;
+  const pipeline::RelitImage relit = pipeline::relight(maps, light);
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", pipeline::relit_to_16bit(relit.radiance), bytes)) {
+    throw std::runtime_error("could not encode the relit preview as PNG");
+  }
+  pipeline::write_file_atomically(folder / kPreviewFile, bytes);
+}
+
+// Writes maps and preview into a hidden folder beside `folder`, then swaps it
+// in; maps of an earlier run (a resume that re-processes) are replaced whole.
+void write_maps_folder(const fs::path& folder, const pipeline::Maps& maps,
+                       const PreviewLight& preview) {
+  const fs::path parent = folder.parent_path();
+  const fs::path staging = parent / ".maps-staging";
+  const fs::path replaced = parent / ".maps-replaced";
+  fs::remove_all(staging);
+  fs::remove_all(replaced);
+  fs::create_directories(staging);
+  pipeline::write_maps(staging, maps);
+  write_preview(staging, maps, preview);
+  fsync_folder(staging);
+  if (fs::exists(folder)) {
+    fs::rename(folder, replaced);
+  }
+  fs::rename(staging, folder);
+  fsync_folder(parent);
+  fs::remove_all(replaced);
+}
+
+}  // namespace
+
+void process_session(JobContext& job, CapturedSet captured) {
+  job.pipeline_progress("reading the session", 0.0);
+  pipeline::Session session = session_of(job, std::move(captured));
+  const pipeline::PipelineParams& params = job.settings().pipeline;
+  pipeline::PipelineResult result;
+  pipeline::Maps maps;
+  try {
+    result = pipeline::run_pipeline(session, params, [&](std::string_view stage, double fraction) {
+      job.pipeline_progress(std::string(stage), fraction);
+    });
+    // The session.json the pipeline read; completing the session below only
+    // changes its state.
+    const std::string sha256 =
+        pipeline::sha256_file(session.folder / pipeline::kSessionManifestFile);
+    maps = pipeline::to_maps(result, session, params, sha256);
+  } catch (const pipeline::PipelineError& error) {
+    throw JobFailure("pipeline_failed",
+                     "the pipeline could not process session " + job.id() + ": " + error.what());
+  } catch (const cv::Exception& error) {
+    throw JobFailure("pipeline_failed",
+                     "the pipeline could not process session " + job.id() + ": " + error.err);
+  }
+  job.throw_if_cancelled();
+  job.pipeline_progress("writing the maps", 1.0);
+  try {
+    write_maps_folder(job.store().maps_folder(job.id()), maps, job.settings().preview);
+  } catch (const pipeline::FormatError& error) {
+    throw JobFailure("pipeline_failed",
+                     "the maps of session " + job.id() + " could not be written: " + error.what());
+  } catch (const std::system_error& error) {
+    const bool full = error.code() == std::errc::no_space_on_device;
+    throw StoreError(full ? StoreErrorCode::DiskFull : StoreErrorCode::Io,
+                     "the maps of session " + job.id() + " could not be written: " + error.what());
+  } catch (const std::invalid_argument& error) {
+    throw JobFailure("pipeline_failed",
+                     "the relit preview of session " + job.id() + " failed: " + error.what());
+  }
+  job.store().complete_session(job.id());
+}
+
+}  // namespace horizon::daemon

@@ -5,11 +5,15 @@
 // sim relays, a session store in a scratch folder, and a placer that puts the
 // white reference, the checkerboard and the scene on the bench.
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -41,6 +45,21 @@ class HookedCamera final : public drivers::Camera {
 };
 
 inline constexpr std::uint64_t kSeed = 11;
+
+// A scratch folder on a tmpfs when there is one: the store fsyncs every image
+// and manifest, which costs tens of milliseconds each on a disk and nothing
+// in memory, and the suite runs twice in CI.
+class ScratchDir {
+ public:
+  ScratchDir();
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 class SequencerTest : public ::testing::Test {
  protected:
@@ -76,7 +95,7 @@ class SequencerTest : public ::testing::Test {
   std::unique_ptr<sim::SimCamera> sim_camera_;
   std::unique_ptr<HookedCamera> camera_;
   std::unique_ptr<drivers::LampGuard> guard_;
-  TempDir dir_;
+  ScratchDir dir_;
   std::unique_ptr<SessionStore> store_;
   std::unique_ptr<LampLedger> ledger_;
   EventBus events_{4096};

@@ -110,5 +110,39 @@ TEST_F(SequencerTest, ACaptureMakesTheSameMapsAsTheOfflinePipeline) {
   }
 }
 
+TEST_F(SequencerTest, AFailedPipelineIsRerunByAResumeWithoutCapturingAgain) {
+  start();
+  calibrate();
+  // A residual limit no board can meet makes the pipeline's geometry fail.
+  SequencerSettings strict = fast_settings();
+  strict.pipeline.geometry.max_rms_mm = 1e-9;
+  start(strict);
+  const std::string id = capture();
+  SessionInfo info = store_->session(id);
+  ASSERT_EQ(info.state, kFailed);
+  ASSERT_TRUE(info.failure);
+  EXPECT_EQ(info.failure->code, "pipeline_failed");
+  EXPECT_FALSE(std::filesystem::exists(store_->maps_folder(id)));
+  EXPECT_TRUE(store_->missing_images(id).empty());
+  const auto images = file_hashes(store_->session_folder(id));
+
+  start();
+  const std::size_t prompts_before = events_of("prompt").size();
+  const auto resumed = std::chrono::steady_clock::now();
+  sequencer().resume(id);
+  wait_idle();
+  info = store_->session(id);
+  EXPECT_EQ(info.state, kComplete) << (info.failure ? info.failure->message : "");
+  EXPECT_TRUE(channels_switched_on(resumed).empty()) << "no lamp for a pipeline-only resume";
+  EXPECT_EQ(events_of("prompt").size(), prompts_before) << "nothing to place";
+  EXPECT_TRUE(std::filesystem::exists(store_->maps_folder(id) / "preview.png"));
+  const auto after = file_hashes(store_->session_folder(id));
+  for (const auto& [file, hash] : images) {
+    if (file != "session.json") {
+      EXPECT_EQ(after.at(file), hash) << file;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace horizon::daemon::testing

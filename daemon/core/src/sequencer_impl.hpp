@@ -84,7 +84,6 @@ class SequencerCore {
 
  private:
   void run_job(const QueuedJob& job);
-  void begin(const QueuedJob& job);
   void end(const QueuedJob& job, const std::string& state, const std::optional<Failure>& failure,
            const std::string& lamp);
   void publish_state(const SequencerStatus& status);

@@ -97,6 +97,10 @@ void SequencerCore::queue(QueuedJob job) {
     const std::lock_guard lock(mutex_);
     status_.job = job.kind;
     status_.job_id = job.id;
+    if (!job_stop_.stop_requested()) {
+      status_.state = "capturing";
+      status_.step = "starting";
+    }
     queued_ = std::move(job);
   }
   changed_.notify_all();
@@ -217,6 +221,9 @@ void SequencerCore::warn(const std::string& message) {
 void SequencerCore::run_job(const QueuedJob& job) {
   JobContext context(*this, job);
   JobEnding ending = run_catching([&] {
+    for (const std::string& warning : parts.ledger.warnings()) {
+      warn(warning);
+    }
     context.throw_if_cancelled();
     switch (job.kind) {
       case JobKind::Calibration:

@@ -83,5 +83,75 @@ TEST_F(SequencerTest, TheHeartbeatKeepsComingWhileIdleAndWhileAPromptWaits) {
   wait_idle();
 }
 
+TEST_F(SequencerTest, ACaptureWarnsOfAnOldCalibration) {
+  // The store dates the calibration two days back.
+  store_.reset();
+  StoreOptions options;
+  options.clock = [] { return std::chrono::system_clock::now() - 48h; };
+  store_ = SessionStore::open(dir_.path() / "state", options);
+  SequencerSettings settings = fast_settings();
+  settings.calibration_warn_age = 24h;
+  start(settings);
+  calibrate();
+  EXPECT_TRUE(events_of("warning").empty());
+  const std::string id = capture();
+  EXPECT_EQ(store_->session(id).state, kComplete);
+  const std::vector<Event> warnings = events_of("warning");
+  ASSERT_EQ(warnings.size(), 1U);
+  const std::string message = warnings[0].data.at("message");
+  EXPECT_NE(message.find("2 days"), std::string::npos) << message;
+}
+
+TEST_F(SequencerTest, StatusIsReadFreelyDuringACapture) {
+  start();
+  calibrate();
+  std::atomic<bool> done{false};
+  std::atomic<long> reads{0};
+  std::vector<std::jthread> readers;
+  for (int i = 0; i < 4; ++i) {
+    readers.emplace_back([&] {
+      while (!done) {
+        const nlohmann::json status = to_json(sequencer().status());
+        EXPECT_TRUE(status.contains("state"));
+        ++reads;
+        std::this_thread::sleep_for(100us);  // an API worker's pace, not a spin
+      }
+    });
+  }
+  const std::string id = capture();
+  done = true;
+  readers.clear();
+  EXPECT_EQ(store_->session(id).state, kComplete);
+  EXPECT_GT(reads.load(), 0);
+  // Every state the capture went through, in order, without repeats, back to idle.
+  std::vector<std::string> states;
+  for (const Event& event : events_of("state")) {
+    const std::string state = event.data.at("state");
+    const bool ours = event.data.at("id") == id;
+    if ((ours || !states.empty()) && (states.empty() || states.back() != state)) {
+      states.push_back(state);
+    }
+  }
+  EXPECT_EQ(states,
+            (std::vector<std::string>{"waiting_for_operator", "capturing", "processing", "idle"}));
+}
+
+TEST_F(SequencerTest, DestroyingTheSequencerMidCaptureLeavesEveryLampOff) {
+  start();
+  calibrate();
+  SequencerSettings slow = fast_settings();
+  slow.capture.settle = 300ms;
+  start(slow);
+  const std::string id = sequencer().start_capture("small-objects");
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (all_lamps_off() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_FALSE(all_lamps_off()) << "no lamp came on";
+  sequencer_.reset();
+  EXPECT_TRUE(all_lamps_off());
+  EXPECT_EQ(store_->session(id).state, kInterrupted);
+}
+
 }  // namespace
 }  // namespace horizon::daemon::testing

@@ -19,14 +19,10 @@ WhiteSet capture_white_reference(JobContext& job) {
              "place the white reference flat on the target plane, then continue");
   WhiteSet set;
   set.dark = job.dark("dark frame of the white reference");
-  job.store().write_calibration_image(job.id(), ImageSlot::dark(), set.dark.image,
-                                      image_details(set.dark));
-  job.image_done();
+  job.store_image(ImageSlot::dark(), set.dark);
   for (const std::string& lamp : standard_lamps(job.rig())) {
     CapturedImage image = job.under_lamp(lamp, set.dark, "white reference under lamp " + lamp);
-    job.store().write_calibration_image(job.id(), ImageSlot::white(lamp), image.image,
-                                        image_details(image));
-    job.image_done();
+    job.store_image(ImageSlot::white(lamp), image);
     set.white.emplace(lamp, std::move(image));
   }
   return set;
@@ -38,9 +34,7 @@ CapturedImage capture_checkerboard(JobContext& job, const CapturedImage& dark) {
              "then continue");
   const std::string& lamp = job.settings().checkerboard_lamp;
   CapturedImage board = job.under_lamp(lamp, dark, "checkerboard under lamp " + lamp);
-  job.store().write_calibration_image(job.id(), ImageSlot::checkerboard(), board.image,
-                                      image_details(board));
-  job.image_done();
+  job.store_image(ImageSlot::checkerboard(), board);
   return board;
 }
 
@@ -56,6 +50,7 @@ void run_calibration(JobContext& job) {
   }
   const nlohmann::json checks =
       check_calibration({set.dark, white, board, job.rig().capture.checkerboard, job.settings()});
+  job.drain_writes();
   job.throw_if_cancelled();
   job.store().complete_calibration(job.id(), checks);
   job.store().set_current_calibration(job.id());

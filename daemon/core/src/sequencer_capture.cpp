@@ -35,17 +35,14 @@ void capture_targets(JobContext& job, const std::vector<std::string>& lamps,
                      const CapturedImage& dark, CapturedSet& set) {
   for (const std::string& lamp : lamps) {
     CapturedImage image = job.under_lamp(lamp, dark, "target under lamp " + lamp);
-    job.store().write_session_image(job.id(), ImageSlot::target(lamp), image.image,
-                                    image_details(image));
-    job.image_done();
+    job.store_image(ImageSlot::target(lamp), image);
     set.target.emplace(lamp, std::move(image.image));
   }
 }
 
 CapturedImage capture_dark(JobContext& job, CapturedSet& set) {
   CapturedImage dark = job.dark("dark frame of the target");
-  job.store().write_session_image(job.id(), ImageSlot::dark(), dark.image, image_details(dark));
-  job.image_done();
+  job.store_image(ImageSlot::dark(), dark);
   set.dark = dark.image;
   return dark;
 }

@@ -92,9 +92,19 @@ CapturedImage JobContext::under_lamp(const std::string& lamp, const CapturedImag
   return capture_.under_lamp(rig().lamp(lamp), dark, stop_);
 }
 
-void JobContext::image_done() {
+void JobContext::store_image(const ImageSlot& slot, const CapturedImage& image) {
+  SessionStore& store = impl_.parts.store;
+  const bool calibration = kind_ == JobKind::Calibration;
+  writer_.submit(
+      [&store, calibration, id = id_, slot, pixels = image.image, details = image_details(image)] {
+        if (calibration) {
+          store.write_calibration_image(id, slot, pixels, details);
+        } else {
+          store.write_session_image(id, slot, pixels, details);
+        }
+      });
   ++images_done_;
-  report("capturing", images_done_ < images_total_ ? "image stored" : "every image stored");
+  report("capturing", images_done_ < images_total_ ? "image taken" : "every image taken");
   lamp_.clear();
 }
 

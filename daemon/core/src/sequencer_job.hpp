@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "sequencer_image_writer.hpp"
 #include "sequencer_impl.hpp"
 
 namespace horizon::daemon {
@@ -36,8 +37,11 @@ class JobContext {
   // Waits for the lamp's duty-cycle budget first (cancellable, reported).
   CapturedImage under_lamp(const std::string& lamp, const CapturedImage& dark,
                            const std::string& step);
-  // After an image is stored.
-  void image_done();
+  // Hands the image to the store (on the writer's thread, see ImageWriter)
+  // with its details, and counts it done. Rethrows an earlier write's failure.
+  void store_image(const ImageSlot& slot, const CapturedImage& image);
+  // Waits for every image handed to the store; rethrows a write's failure.
+  void drain_writes() { writer_.drain(); }
   // The pipeline's progress callback: a stage and its fraction of the pipeline.
   void pipeline_progress(const std::string& stage, double fraction);
   void warn(const std::string& message) { impl_.warn(message); }
@@ -58,6 +62,7 @@ class JobContext {
   int images_total_ = 0;
   double image_share_ = 1.0;
   std::string lamp_;
+  ImageWriter writer_;  // last: it finishes its writes before the rest goes
 };
 
 // The jobs, run on the worker thread. Each returns normally only when the

@@ -122,6 +122,7 @@ void write_maps_folder(const fs::path& folder, const pipeline::Maps& maps,
 }  // namespace
 
 void process_session(JobContext& job, CapturedSet captured) {
+  job.drain_writes();
   job.pipeline_progress("reading the session", 0.0);
   pipeline::Session session = session_of(job, std::move(captured));
   const pipeline::PipelineParams& params = job.settings().pipeline;

@@ -238,6 +238,12 @@ void SequencerCore::run_job(const QueuedJob& job) {
     }
   });
   all_lamps_off(parts.guard);
+  // The images taken before a failure or a cancel are recorded before the
+  // session is marked; a failed write is the job's failure if it had none.
+  const JobEnding writes = run_catching([&] { context.drain_writes(); });
+  if (!ending.failure) {
+    ending = writes;
+  }
   if (ending.failure && job.stop.stop_requested()) {
     // Whatever the job met on its way out, the operator's cancel is the cause.
     ending.failure = Failure{"cancelled", "cancelled by the operator; every lamp is off"};

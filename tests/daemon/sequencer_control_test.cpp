@@ -153,5 +153,36 @@ TEST_F(SequencerTest, DestroyingTheSequencerMidCaptureLeavesEveryLampOff) {
   EXPECT_EQ(store_->session(id).state, kInterrupted);
 }
 
+TEST_F(SequencerTest, ALampWaitsForItsDutyCycleBudget) {
+  start();
+  calibrate();
+  // A budget below one step's on-time: a lamp used within the last window
+  // must first be off for a whole window.
+  LampLedgerParams params;
+  params.max_duty_cycle = 0.01;
+  params.duty_window = 400ms;
+  sequencer_.reset();  // it holds the ledger being replaced
+  ledger_ = std::make_unique<LampLedger>(dir_.path() / "hot-lamps.json", kLamps, params);
+  const auto north_off = std::chrono::steady_clock::now();
+  ledger_->record("N", north_off - 20ms, north_off);
+  start();
+  const std::string id = capture();
+  EXPECT_EQ(store_->session(id).state, kComplete);
+  std::optional<std::chrono::steady_clock::time_point> north_on;
+  for (const sim::RelaySwitch& entry : relays_->log()) {
+    if (entry.channel == channel_of("N") && entry.on && entry.time > north_off && !north_on) {
+      north_on = entry.time;
+    }
+  }
+  ASSERT_TRUE(north_on);
+  EXPECT_GE(*north_on - north_off, params.duty_window - 5ms);
+  bool reported = false;
+  for (const Event& event : events_of("progress")) {
+    const std::string step = event.data.at("step");
+    reported = reported || step.find("lamp N is cooling") != std::string::npos;
+  }
+  EXPECT_TRUE(reported) << "the status says why the capture waits";
+}
+
 }  // namespace
 }  // namespace horizon::daemon::testing

@@ -36,6 +36,9 @@ class JobFailure : public std::runtime_error {
   nlohmann::json checks_;
 };
 
+// Every lamp off; a guard fault on the way is logged, never thrown.
+void all_lamps_off(drivers::LampGuard& guard) noexcept;
+
 struct QueuedJob {
   JobKind kind = JobKind::Capture;
   std::string id;

@@ -13,6 +13,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+}  // namespace
+
 void all_lamps_off(drivers::LampGuard& guard) noexcept {
   try {
     guard.all_off();
@@ -22,44 +24,6 @@ void all_lamps_off(drivers::LampGuard& guard) noexcept {
   } catch (...) {  // NOLINT(bugprone-empty-catch)
   }
 }
-
-// The API documents "disk_full" for a full disk and "store_failed" for every
-// other way the store refused an image mid-job.
-std::string failure_code_of(const StoreError& error) {
-  return error.code() == StoreErrorCode::DiskFull ? "disk_full" : "store_failed";
-}
-
-nlohmann::json failure_json(const std::optional<Failure>& failure) {
-  if (!failure) {
-    return nullptr;
-  }
-  return {{"code", failure->code}, {"message", failure->message}};
-}
-
-struct JobEnding {
-  std::optional<Failure> failure;
-  nlohmann::json checks = nlohmann::json::object();
-};
-
-template <typename Job>
-JobEnding run_catching(Job&& job) {
-  JobEnding ending;
-  try {
-    job();
-  } catch (const CaptureFault& fault) {
-    ending.failure = Failure{fault.code(), fault.what()};
-  } catch (const JobFailure& failure) {
-    ending.failure = Failure{failure.code(), failure.what()};
-    ending.checks = failure.checks();
-  } catch (const StoreError& error) {
-    ending.failure = Failure{failure_code_of(error), error.what()};
-  } catch (const std::exception& error) {
-    ending.failure = Failure{"internal", std::string("the sequencer failed: ") + error.what()};
-  }
-  return ending;
-}
-
-}  // namespace
 
 SequencerCore::SequencerCore(SequencerParts parts_in, SequencerSettings settings_in,
                              TargetPlacer placer_in, std::function<void()> heartbeat_in)
@@ -216,83 +180,6 @@ void SequencerCore::report(const JobProgress& progress) {
 void SequencerCore::warn(const std::string& message) {
   spdlog::warn("sequencer: {}", message);
   parts.events.publish("warning", {{"message", message}});
-}
-
-void SequencerCore::run_job(const QueuedJob& job) {
-  JobContext context(*this, job);
-  JobEnding ending = run_catching([&] {
-    for (const std::string& warning : parts.ledger.warnings()) {
-      warn(warning);
-    }
-    context.throw_if_cancelled();
-    switch (job.kind) {
-      case JobKind::Calibration:
-        run_calibration(context);
-        break;
-      case JobKind::Capture:
-        run_capture(context);
-        break;
-      case JobKind::Resume:
-        run_resume(context);
-        break;
-    }
-  });
-  all_lamps_off(parts.guard);
-  // The images taken before a failure or a cancel are recorded before the
-  // session is marked; a failed write is the job's failure if it had none.
-  const JobEnding writes = run_catching([&] { context.drain_writes(); });
-  if (!ending.failure) {
-    ending = writes;
-  }
-  if (ending.failure && job.stop.stop_requested()) {
-    // Whatever the job met on its way out, the operator's cancel is the cause.
-    ending.failure = Failure{"cancelled", "cancelled by the operator; every lamp is off"};
-  }
-  std::string state = kComplete;
-  if (ending.failure) {
-    const bool interrupt = ending.failure->code == "cancelled" && job.kind != JobKind::Calibration;
-    state = interrupt ? kInterrupted : kFailed;
-    try {
-      if (job.kind == JobKind::Calibration) {
-        parts.store.fail_calibration(job.id, *ending.failure, ending.checks);
-      } else if (interrupt) {
-        parts.store.interrupt_session(job.id);
-      } else {
-        parts.store.fail_session(job.id, *ending.failure);
-      }
-    } catch (const std::exception& error) {
-      spdlog::error("sequencer: could not record the end of {} {}: {}", job_kind_name(job.kind),
-                    job.id, error.what());
-    }
-  }
-  end(job, state, ending.failure, context.lamp());
-}
-
-void SequencerCore::end(const QueuedJob& job, const std::string& state,
-                        const std::optional<Failure>& failure, const std::string& lamp) {
-  if (failure && failure->code != "cancelled") {
-    spdlog::error("sequencer: {} {} failed ({}): {}", job_kind_name(job.kind), job.id,
-                  failure->code, failure->message);
-    parts.events.publish("fault",
-                         {{"code", failure->code}, {"message", failure->message}, {"lamp", lamp}});
-  }
-  // Published before the slot is free, so whoever saw the job idle (wait_idle)
-  // has its job_done event too.
-  parts.events.publish("job_done", {{"job", job_kind_name(job.kind)},
-                                    {"id", job.id},
-                                    {"state", state},
-                                    {"failure", failure_json(failure)}});
-  SequencerStatus now;
-  {
-    const std::lock_guard lock(mutex_);
-    SequencerStatus idle;
-    idle.last_job = SequencerStatus::LastJob{job.kind, job.id, state, failure};
-    status_ = idle;
-    claimed_ = false;
-    now = status_;
-  }
-  changed_.notify_all();
-  publish_state(now);
 }
 
 }  // namespace horizon::daemon

@@ -21,7 +21,7 @@ TEST_F(SequencerTest, CalibrationStoresEveryImageAndBecomesCurrent) {
   EXPECT_EQ(info.white.size(), 8U);
   EXPECT_TRUE(info.dark);
   EXPECT_TRUE(info.checkerboard);
-  EXPECT_EQ(info.frame_size, cv::Size(320, 240));
+  EXPECT_EQ(info.frame_size, cv::Size(160, 120));
   ASSERT_TRUE(store_->current_calibration());
   EXPECT_EQ(store_->current_calibration()->id, id);
 

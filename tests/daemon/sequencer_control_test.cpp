@@ -163,10 +163,17 @@ TEST_F(SequencerTest, ALampWaitsForItsDutyCycleBudget) {
   params.duty_window = 400ms;
   sequencer_.reset();  // it holds the ledger being replaced
   ledger_ = std::make_unique<LampLedger>(dir_.path() / "hot-lamps.json", kLamps, params);
-  const auto north_off = std::chrono::steady_clock::now();
-  ledger_->record("N", north_off - 20ms, north_off);
   start();
+  // N was on just before the dark frame, whatever the build's speed.
+  std::chrono::steady_clock::time_point north_off;
+  camera_->set_hook([&](int frame) {
+    if (frame == 1) {
+      north_off = std::chrono::steady_clock::now();
+      ledger_->record("N", north_off - 20ms, north_off);
+    }
+  });
   const std::string id = capture();
+  camera_->set_hook({});
   EXPECT_EQ(store_->session(id).state, kComplete);
   std::optional<std::chrono::steady_clock::time_point> north_on;
   for (const sim::RelaySwitch& entry : relays_->log()) {

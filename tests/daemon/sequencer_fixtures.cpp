@@ -45,7 +45,7 @@ void HookedCamera::set_hook(std::function<void(int)> hook) {
 
 SequencerTest::SequencerTest() : button_(std::nullopt) {
   rig_ = drivers::default_sim_rig_config();
-  overrides_.size = cv::Size(320, 240);
+  overrides_.size = cv::Size(160, 120);
   overrides_.seed = kSeed;
   overrides_.noise = config::NoiseLevel::Realistic;
   // As make_sim_backends, but with a camera that delivers at once.

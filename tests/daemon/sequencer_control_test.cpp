@@ -160,10 +160,11 @@ TEST_F(SequencerTest, ALampWaitsForItsDutyCycleBudget) {
   // must first be off for a whole window.
   LampLedgerParams params;
   params.max_duty_cycle = 0.01;
-  params.duty_window = 400ms;
+  params.duty_window = 600ms;
   sequencer_.reset();  // it holds the ledger being replaced
   ledger_ = std::make_unique<LampLedger>(dir_.path() / "hot-lamps.json", kLamps, params);
   start();
+  bench_->warm_up();  // the scene's renderer, built on first use, is not the step's time
   // N was on just before the dark frame, whatever the build's speed.
   std::chrono::steady_clock::time_point north_off;
   camera_->set_hook([&](int frame) {

@@ -96,6 +96,7 @@ class SequencerCore {
   mutable std::condition_variable_any changed_;
   SequencerStatus status_;
   bool claimed_ = false;  // from reserve() until the job has ended
+  bool ending_ = false;   // the job published job_done and is freeing the slot
   std::optional<QueuedJob> queued_;
   std::stop_source job_stop_;
   std::chrono::steady_clock::time_point last_beat_{};

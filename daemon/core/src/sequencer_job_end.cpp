@@ -113,6 +113,12 @@ void SequencerCore::end(const QueuedJob& job, const std::string& state,
   // has its events too.
   SequencerStatus idle;
   idle.last_job = SequencerStatus::LastJob{job.kind, job.id, state, failure};
+  {
+    // From here on a start waits for the slot instead of refusing as busy: a
+    // client that starts its next job on job_done must not be told "busy".
+    const std::lock_guard lock(mutex_);
+    ending_ = true;
+  }
   parts.events.publish("job_done", {{"job", job_kind_name(job.kind)},
                                     {"id", job.id},
                                     {"state", state},
@@ -122,6 +128,7 @@ void SequencerCore::end(const QueuedJob& job, const std::string& state,
     const std::lock_guard lock(mutex_);
     status_ = idle;
     claimed_ = false;
+    ending_ = false;
   }
   changed_.notify_all();
 }

@@ -35,7 +35,9 @@ SequencerCore::SequencerCore(SequencerParts parts_in, SequencerSettings settings
 }
 
 std::stop_token SequencerCore::reserve() {
-  const std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  // A job that already published its end frees the slot within microseconds.
+  changed_.wait_for(lock, std::chrono::seconds(1), [&] { return !(claimed_ && ending_); });
   if (claimed_) {
     const std::string what = status_.job
                                  ? std::string(job_kind_name(*status_.job)) + " " + status_.job_id

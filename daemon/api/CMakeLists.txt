@@ -1,7 +1,9 @@
-# horizon_daemon_api: horizond's HTTP layer (cpp-httplib) and its request rules.
+# horizon_daemon_api: horizond's HTTP layer (cpp-httplib), its request rules,
+# and the routes of docs/api.md over the sequencer and the session store.
 file(GLOB_RECURSE HORIZON_DAEMON_API_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(horizon_daemon_api ${HORIZON_DAEMON_API_SOURCES})
 target_include_directories(horizon_daemon_api PUBLIC include)
 target_link_libraries(horizon_daemon_api
-  PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::HTTPLIB spdlog::spdlog Threads::Threads horizon_warnings)
+  PUBLIC nlohmann_json::nlohmann_json horizon_daemon_core horizon_daemon_store
+  PRIVATE PkgConfig::HTTPLIB horizon_common opencv_imgcodecs spdlog::spdlog Threads::Threads
+          horizon_warnings)

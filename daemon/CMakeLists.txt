@@ -3,10 +3,13 @@ add_subdirectory(core)
 add_subdirectory(api)
 # The crash-safe session store (daemon/store/README.md).
 add_subdirectory(store)
+# horizond assembled, and its sd_notify seam.
+add_subdirectory(app)
 
-# For now horizond has one mode, `horizond --all-off` (all_off/), for systemd's
-# ExecStopPost; it opens the relays only.
+# horizond serves the API (app/) and has `horizond --all-off` (all_off/) for
+# systemd's ExecStopPost, which opens the relays only.
 add_executable(horizond main.cpp all_off/all_off.cpp)
 target_link_libraries(horizond PRIVATE
-  horizon_common horizon_config horizon_drivers CLI11::CLI11 horizon_warnings)
+  horizon_common horizon_config horizon_drivers horizon_daemon_app CLI11::CLI11
+  horizon_warnings)
 install(TARGETS horizond RUNTIME DESTINATION bin)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # horizond --all-off: a sim relay state file left with lamps on (as after a
 # kill -9) reads all off afterwards; a rig whose relay device is missing exits
-# non-zero naming the device and the config path; without --all-off horizond
-# says the acquisition daemon is not built yet.
+# non-zero naming the device and the config path; without a config horizond
+# says it needs one.
 #   usage: all_off.sh HORIZON_BINARY SOURCE_DIR HORIZOND_BINARY
 set -euo pipefail
 source_dir=${2:?usage: all_off.sh HORIZON_BINARY SOURCE_DIR HORIZOND_BINARY}
@@ -48,9 +48,9 @@ echo "an invalid config exits 2 naming the file"
 run 2 --all-off --config "$work/missing.json"
 expect_line "$work/missing.json"
 
-echo "without --all-off the acquisition daemon is not pretended"
-run 2 --config "$work/rig.json"
-expect_line "the acquisition daemon is not built yet (it arrives with issue 7)"
+echo "without a config horizond says what it needs"
+run 2
+expect_line "needs the rig config: horizond --config RIG.json"
 run 2 --all-off
 expect_line "--all-off needs the rig config"
 

@@ -18,10 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The relit image's stored scale: radiance 1 (albedo 1 lit head-on) at 0.8 of
-// full scale, as `horizon relight` writes it, leaving headroom for brighter albedos.
-constexpr double kRelitWhiteLevel = 0.8;
-
 std::string read_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
@@ -146,10 +142,9 @@ ApiReply relight(const RouteContext& context, MapsCache& cache, const ApiRequest
   const std::shared_ptr<const pipeline::Maps> maps =
       cache.get(maps_folder_of(context, request.captures.at(0)));
   const pipeline::RelitImage image = pipeline::relight(*maps, light);
-  cv::Mat stored;
-  image.radiance.convertTo(stored, CV_16U, kRelitWhiteLevel * 65535.0);  // rounds, saturates
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", stored, png)) {
+  // The scale of `horizon relight` and of the preview, so all three compare.
+  if (!cv::imencode(".png", pipeline::relit_to_16bit(image.radiance), png)) {
     throw std::runtime_error("the relit image could not be encoded as PNG");
   }
   return ApiReply::bytes(std::string(png.begin(), png.end()), "image/png");

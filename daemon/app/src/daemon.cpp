@@ -128,7 +128,8 @@ struct Daemon::Parts {
 std::pair<std::string, int> parse_listen(const std::string& text) {
   const auto colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
-    throw std::invalid_argument("--listen " + text + ": expected ADDRESS:PORT, e.g. 127.0.0.1:8470");
+    throw std::invalid_argument("--listen " + text +
+                                ": expected ADDRESS:PORT, e.g. 127.0.0.1:8470");
   }
   std::string address = text.substr(0, colon);
   if (address.front() == '[' && address.back() == ']') {
@@ -175,9 +176,8 @@ void Daemon::start() {
   }
   spdlog::info("horizond: rig \"{}\" serving on port {}", parts_->rig.name, port());
   parts_->notify("READY=1");
-  parts_->status_relay = std::jthread([parts = parts_.get()](std::stop_token stop) {
-    parts->relay_status(std::move(stop));
-  });
+  parts_->status_relay = std::jthread(
+      [parts = parts_.get()](std::stop_token stop) { parts->relay_status(std::move(stop)); });
 }
 
 void Daemon::stop() {

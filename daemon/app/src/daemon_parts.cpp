@@ -88,8 +88,8 @@ std::string status_line(const SequencerStatus& status) {
     line += ": " + status.step;
   }
   if (status.images_total > 0) {
-    line += " (" + std::to_string(status.images_done) + "/" + std::to_string(status.images_total) +
-            ")";
+    line +=
+        " (" + std::to_string(status.images_done) + "/" + std::to_string(status.images_total) + ")";
   }
   return line;
 }

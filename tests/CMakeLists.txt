@@ -45,7 +45,10 @@ horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 # The daemon's logic below the HTTP layer (issue 7); the session store's tests
 # are tests/daemon/store_*.cpp.
 horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
-                   horizon_daemon_store PkgConfig::HTTPLIB)
+                   horizon_daemon_store horizon_daemon_app PkgConfig::HTTPLIB)
+# The sd_notify test runs the real horizond.
+add_dependencies(horizon_daemon_tests horizond)
+target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
 # `horizon hw-check`'s capture sequence and verdicts on the sim bench (horizon/tools/hw_check.hpp).

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <stop_token>
 #include <thread>
 
@@ -77,7 +78,12 @@ struct Daemon::Parts {
     const auto period = options.notifier ? options.notifier->watchdog_period() : std::nullopt;
     if (period) {
       settings.heartbeat_interval = heartbeat_interval_for(*period);
-      heartbeat = [notifier = options.notifier] { notifier->notify("WATCHDOG=1"); };
+      // Pings start with READY=1: the manager expects READY before any ping.
+      heartbeat = [this] {
+        if (ready) {
+          notify("WATCHDOG=1");
+        }
+      };
     }
     return std::make_unique<Sequencer>(
         SequencerParts{rig, *guard, *backends.camera, *store, *ledger, events, *prompts}, settings,
@@ -122,6 +128,7 @@ struct Daemon::Parts {
   std::unique_ptr<Sequencer> sequencer;
   std::unique_ptr<api::HttpServer> http;
   std::jthread status_relay;
+  std::atomic<bool> ready{false};
   bool stopped = false;
 };
 
@@ -176,6 +183,7 @@ void Daemon::start() {
   }
   spdlog::info("horizond: rig \"{}\" serving on port {}", parts_->rig.name, port());
   parts_->notify("READY=1");
+  parts_->ready = true;
   parts_->status_relay = std::jthread(
       [parts = parts_.get()](std::stop_token stop) { parts->relay_status(std::move(stop)); });
 }

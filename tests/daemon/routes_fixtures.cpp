@@ -72,14 +72,24 @@ json DaemonUnderTest::status() const {
   return body_of(get("/status"));
 }
 
-std::uint64_t DaemonUnderTest::wait_for_prompt(std::chrono::seconds timeout) const {
+namespace {
+
+bool ended(const json& sequencer, const std::string& id) {
+  return sequencer["job"].is_null() && sequencer["last_job"].is_object() &&
+         sequencer["last_job"]["id"] == id;
+}
+
+}  // namespace
+
+std::uint64_t DaemonUnderTest::wait_for_prompt(const std::string& id,
+                                               std::chrono::seconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     const json sequencer = status()["sequencer"];
-    if (sequencer["prompt"].is_object()) {
+    if (sequencer["prompt"].is_object() && sequencer["id"] == id) {
       return sequencer["prompt"]["id"].get<std::uint64_t>();
     }
-    if (sequencer["state"] == "idle") {
+    if (ended(sequencer, id)) {
       return 0;
     }
     std::this_thread::sleep_for(5ms);
@@ -88,13 +98,12 @@ std::uint64_t DaemonUnderTest::wait_for_prompt(std::chrono::seconds timeout) con
   return 0;
 }
 
-std::string DaemonUnderTest::finish_job(std::chrono::seconds timeout) const {
+std::string DaemonUnderTest::finish_job(const std::string& id, std::chrono::seconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     const json sequencer = status()["sequencer"];
-    if (sequencer["state"] == "idle" && sequencer["job"].is_null()) {
-      return sequencer["last_job"].is_object() ? sequencer["last_job"]["state"].get<std::string>()
-                                               : "";
+    if (ended(sequencer, id)) {
+      return sequencer["last_job"]["state"].get<std::string>();
     }
     if (sequencer["prompt"].is_object()) {
       post("/continue", json{{"prompt_id", sequencer["prompt"]["id"]}}.dump());
@@ -108,15 +117,17 @@ std::string DaemonUnderTest::finish_job(std::chrono::seconds timeout) const {
 std::string DaemonUnderTest::calibrate() const {
   const httplib::Result started = post("/calibrations", R"({"name": "bench"})");
   EXPECT_EQ(started->status, 202) << started->body;
-  EXPECT_EQ(finish_job(), "complete") << status().dump();
-  return body_of(started)["id"].get<std::string>();
+  const std::string id = body_of(started)["id"].get<std::string>();
+  EXPECT_EQ(finish_job(id), "complete") << status().dump();
+  return id;
 }
 
 std::string DaemonUnderTest::capture(const std::string& name) const {
   const httplib::Result started = post("/sessions", json{{"name", name}}.dump());
   EXPECT_EQ(started->status, 202) << started->body;
-  EXPECT_EQ(finish_job(), "complete") << status().dump();
-  return body_of(started)["id"].get<std::string>();
+  const std::string id = body_of(started)["id"].get<std::string>();
+  EXPECT_EQ(finish_job(id), "complete") << status().dump();
+  return id;
 }
 
 json body_of(const httplib::Result& result) {

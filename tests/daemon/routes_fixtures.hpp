@@ -58,11 +58,14 @@ class DaemonUnderTest {
   httplib::Result del(const std::string& path) const;
   nlohmann::json status() const;
 
-  // Answers every prompt through POST /continue until the job ends; the last
-  // job's state ("complete", "failed", "interrupted").
-  std::string finish_job(std::chrono::seconds timeout = std::chrono::seconds(120)) const;
-  // Waits until a prompt is pending (or the job ended); its id, or 0.
-  std::uint64_t wait_for_prompt(std::chrono::seconds timeout = std::chrono::seconds(60)) const;
+  // Answers every prompt through POST /continue until job `id` ends (a job
+  // just queued may not show in the status yet); its final state
+  // ("complete", "failed", "interrupted").
+  std::string finish_job(const std::string& id,
+                         std::chrono::seconds timeout = std::chrono::seconds(120)) const;
+  // Waits until a prompt of job `id` is pending; its id, or 0 when the job ended first.
+  std::uint64_t wait_for_prompt(const std::string& id,
+                                std::chrono::seconds timeout = std::chrono::seconds(60)) const;
   // POST /calibrations and the job to its end; the set's id.
   std::string calibrate() const;
   // POST /sessions and the job to its end; the session's id.

@@ -174,14 +174,14 @@ TEST(RoutesJobs, ASecondStartIsBusyAndACancelledSessionResumesAndDeletes) {
   const httplib::Result started = daemon.post("/sessions", R"({"name": "grooves"})");
   ASSERT_EQ(started->status, 202) << started->body;
   const std::string id = body_of(started)["id"];
-  ASSERT_NE(daemon.wait_for_prompt(), 0U);
+  ASSERT_NE(daemon.wait_for_prompt(id), 0U);
   expect_error(daemon.post("/sessions", "{}"), 409, "busy");
   expect_error(daemon.post("/calibrations", "{}"), 409, "busy");
   expect_error(daemon.del("/sessions/" + id), 409, "wrong_state");
 
   const httplib::Result cancelled = daemon.post("/sessions/" + id + "/cancel");
   ASSERT_EQ(cancelled->status, 200) << cancelled->body;
-  EXPECT_EQ(daemon.finish_job(), "interrupted");
+  EXPECT_EQ(daemon.finish_job(id), "interrupted");
   EXPECT_EQ(body_of(daemon.get("/sessions/" + id))["state"], "interrupted");
   expect_error(daemon.get("/sessions/" + id + "/relight?azimuth=0&elevation=30"), 404, "not_found");
   expect_error(daemon.get("/sessions/" + id + "/preview.png"), 404, "not_found");
@@ -190,10 +190,10 @@ TEST(RoutesJobs, ASecondStartIsBusyAndACancelledSessionResumesAndDeletes) {
   ASSERT_EQ(resumed->status, 202) << resumed->body;
   EXPECT_EQ(body_of(resumed)["id"], id);
   // The session's own continue route answers its prompt.
-  ASSERT_NE(daemon.wait_for_prompt(), 0U);
+  ASSERT_NE(daemon.wait_for_prompt(id), 0U);
   const httplib::Result answered = daemon.post("/sessions/" + id + "/continue");
   ASSERT_EQ(answered->status, 200) << answered->body;
-  EXPECT_EQ(daemon.finish_job(), "complete");
+  EXPECT_EQ(daemon.finish_job(id), "complete");
   EXPECT_EQ(body_of(daemon.get("/sessions/" + id))["state"], "complete");
 
   const httplib::Result deleted = daemon.del("/sessions/" + id);
@@ -203,13 +203,15 @@ TEST(RoutesJobs, ASecondStartIsBusyAndACancelledSessionResumesAndDeletes) {
 
 TEST(RoutesJobs, AStalePromptIdIsRefused) {
   DaemonUnderTest daemon;
-  ASSERT_EQ(daemon.post("/calibrations", "{}")->status, 202);
-  const std::uint64_t prompt = daemon.wait_for_prompt();
+  const httplib::Result started = daemon.post("/calibrations", "{}");
+  ASSERT_EQ(started->status, 202);
+  const std::string id = body_of(started)["id"];
+  const std::uint64_t prompt = daemon.wait_for_prompt(id);
   ASSERT_NE(prompt, 0U);
   expect_error(daemon.post("/continue", json{{"prompt_id", prompt + 1}}.dump()), 409, "no_prompt");
   EXPECT_EQ(daemon.post("/continue", json{{"prompt_id", prompt}}.dump())->status, 200);
   EXPECT_EQ(daemon.post("/cancel")->status, 200);
-  EXPECT_EQ(daemon.finish_job(), "failed");
+  EXPECT_EQ(daemon.finish_job(id), "failed");
   const json set = body_of(daemon.get("/calibrations"))["calibrations"][0];
   EXPECT_EQ(set["failure"]["code"], "cancelled");
 }

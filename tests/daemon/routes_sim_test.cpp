@@ -43,9 +43,9 @@ TEST(RoutesSim, ADeadLampFailsTheCaptureNamingItAndIsRepaired) {
   ASSERT_EQ(daemon.post("/sim/faults", R"({"dead_lamp": "SE"})")->status, 200);
   const httplib::Result started = daemon.post("/sessions", "{}");
   ASSERT_EQ(started->status, 202);
-  EXPECT_EQ(daemon.finish_job(), "failed");
-  const json session =
-      body_of(daemon.get("/sessions/" + body_of(started)["id"].get<std::string>()));
+  const std::string id = body_of(started)["id"];
+  EXPECT_EQ(daemon.finish_job(id), "failed");
+  const json session = body_of(daemon.get("/sessions/" + id));
   EXPECT_EQ(session["state"], "failed");
   EXPECT_EQ(session["failure"]["code"], "lamp_not_lighting");
   EXPECT_NE(session["failure"]["message"].get<std::string>().find("SE"), std::string::npos);
@@ -117,8 +117,10 @@ TEST(RoutesLoad, TwoHundredConcurrentStatusRequestsLeaveTheCaptureTimingAlone) {
   const std::vector<double> quiet = on_durations_ms(relays, quiet_from);
 
   const auto loaded_from = std::chrono::steady_clock::now();
-  ASSERT_EQ(daemon.post("/sessions", R"({"name": "loaded"})")->status, 202);
-  ASSERT_NE(daemon.wait_for_prompt(), 0U);
+  const httplib::Result started = daemon.post("/sessions", R"({"name": "loaded"})");
+  ASSERT_EQ(started->status, 202);
+  const std::string id = body_of(started)["id"];
+  ASSERT_NE(daemon.wait_for_prompt(id), 0U);
   ASSERT_EQ(daemon.post("/continue")->status, 200);
   constexpr int kThreads = 8;
   constexpr int kRequestsEach = 25;
@@ -139,7 +141,7 @@ TEST(RoutesLoad, TwoHundredConcurrentStatusRequestsLeaveTheCaptureTimingAlone) {
   for (std::thread& client : clients) {
     client.join();
   }
-  EXPECT_EQ(daemon.finish_job(), "complete");
+  EXPECT_EQ(daemon.finish_job(id), "complete");
   const std::vector<double> loaded = on_durations_ms(relays, loaded_from);
 
   EXPECT_EQ(answered.load(), kThreads * kRequestsEach);

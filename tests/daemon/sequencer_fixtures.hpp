@@ -5,11 +5,15 @@
 // sim relays, a session store in a scratch folder, and a placer that puts the
 // white reference, the checkerboard and the scene on the bench.
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 

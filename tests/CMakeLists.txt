@@ -44,8 +44,9 @@ endif()
 horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 # The daemon's logic below the HTTP layer (issue 7); the session store's tests
 # are tests/daemon/store_*.cpp.
+# horizon_tools: the sequencer's capture is compared with a synthetic session.
 horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
-                   horizon_daemon_store horizon_daemon_app PkgConfig::HTTPLIB)
+                   horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB)
 # The sd_notify test runs the real horizond.
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")

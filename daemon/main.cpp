@@ -67,6 +67,8 @@ horizon::daemon::DaemonOptions daemon_options(const Options& options) {
 
 int serve(const Options& options) {
   const sigset_t signals = block_stop_signals();
+  // A client that hangs up mid-reply must cost its connection, not the daemon.
+  std::signal(SIGPIPE, SIG_IGN);
   horizon::config::RigConfig rig;
   try {
     rig = horizon::config::load_rig_config(options.config_path);

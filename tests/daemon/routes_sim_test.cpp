@@ -50,8 +50,13 @@ TEST(RoutesSim, ADeadLampFailsTheCaptureNamingItAndIsRepaired) {
   EXPECT_EQ(session["failure"]["code"], "lamp_not_lighting");
   EXPECT_NE(session["failure"]["message"].get<std::string>().find("SE"), std::string::npos);
   EXPECT_EQ(body_of(daemon.get("/sim/relays"))["contacts"], json(std::vector<bool>(8, false)));
+  // Repaired, SE's bulb lights again when its relay closes.
   ASSERT_EQ(daemon.post("/sim/faults", R"({"repair": "SE"})")->status, 200);
-  daemon.capture();
+  const api::SimControls& sim = *daemon.daemon().sim();
+  constexpr int kSouthEast = 3;  // its channel and bench lamp on the standard rig
+  sim.relays->set(kSouthEast, true);
+  EXPECT_TRUE(sim.bench->lamps_lit().at(kSouthEast));
+  sim.relays->set(kSouthEast, false);
 }
 
 TEST(RoutesSim, BadFaultsAreRefusedWithoutApplyingAny) {
@@ -111,7 +116,11 @@ TEST(RoutesLoad, TwoHundredConcurrentStatusRequestsLeaveTheCaptureTimingAlone) {
   });
   daemon.calibrate();
   const sim::SimRelayBank& relays = *daemon.daemon().sim()->relays;
+  // The scene's renderer is built on its first frame: not in either measurement.
+  daemon.daemon().sim()->bench->warm_up();
 
+  // The baseline is a capture too: the scene renders while each lamp is on,
+  // which a calibration's white reference does not compare with.
   const auto quiet_from = std::chrono::steady_clock::now();
   daemon.capture("quiet");
   const std::vector<double> quiet = on_durations_ms(relays, quiet_from);

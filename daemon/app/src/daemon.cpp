@@ -118,6 +118,8 @@ struct Daemon::Parts {
 
   config::RigConfig rig;
   DaemonOptions options;
+  // Before the sequencer: its heartbeat reads it until the sequencer is gone.
+  std::atomic<bool> ready{false};
   EventBus events;  // first: the guard's fault callback publishes on it
   std::unique_ptr<SessionStore> store;
   drivers::RigBackends backends;
@@ -128,7 +130,6 @@ struct Daemon::Parts {
   std::unique_ptr<Sequencer> sequencer;
   std::unique_ptr<api::HttpServer> http;
   std::jthread status_relay;
-  std::atomic<bool> ready{false};
   bool stopped = false;
 };
 

@@ -143,4 +143,13 @@ json body_of(const httplib::Result& result) {
   return body;
 }
 
+void expect_error(const httplib::Result& result, int status, const std::string& code) {
+  ASSERT_TRUE(result) << httplib::to_string(result.error());
+  EXPECT_EQ(result->status, status) << result->body;
+  const json body = body_of(result);
+  EXPECT_EQ(body["code"], code) << result->body;
+  EXPECT_TRUE(body["message"].is_string() && !body["message"].get<std::string>().empty())
+      << result->body;
+}
+
 }  // namespace horizon::daemon::testing

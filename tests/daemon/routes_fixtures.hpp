@@ -79,4 +79,7 @@ class DaemonUnderTest {
 // The body of a JSON reply (a test failure, and null, when it is not JSON).
 nlohmann::json body_of(const httplib::Result& result);
 
+// The reply is the API error `code` with `status` and a message for the technician.
+void expect_error(const httplib::Result& result, int status, const std::string& code);
+
 }  // namespace horizon::daemon::testing

@@ -15,12 +15,6 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-void expect_error(const httplib::Result& result, int status, const std::string& code) {
-  ASSERT_TRUE(result) << httplib::to_string(result.error());
-  EXPECT_EQ(result->status, status) << result->body;
-  EXPECT_EQ(body_of(result)["code"], code) << result->body;
-}
-
 cv::Mat png_of(const httplib::Result& result) {
   EXPECT_EQ(result->get_header_value("Content-Type"), "image/png");
   const std::vector<unsigned char> bytes(result->body.begin(), result->body.end());

@@ -32,13 +32,6 @@ class RoutesRules : public ::testing::Test {
 
 DaemonUnderTest* RoutesRules::daemon_ = nullptr;
 
-void expect_error(const httplib::Result& result, int status, const std::string& code) {
-  ASSERT_TRUE(result) << httplib::to_string(result.error());
-  EXPECT_EQ(result->status, status) << result->body;
-  EXPECT_EQ(body_of(result)["code"], code) << result->body;
-  EXPECT_FALSE(body_of(result)["message"].get<std::string>().empty());
-}
-
 TEST_F(RoutesRules, AForeignHostIsA403) {
   const httplib::Result result =
       daemon().client()->Get("/status", httplib::Headers{{"Host", "evil.example:8470"}});

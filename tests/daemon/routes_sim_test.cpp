@@ -17,12 +17,6 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-void expect_error(const httplib::Result& result, int status, const std::string& code) {
-  ASSERT_TRUE(result) << httplib::to_string(result.error());
-  EXPECT_EQ(result->status, status) << result->body;
-  EXPECT_EQ(body_of(result)["code"], code) << result->body;
-}
-
 TEST(RoutesSim, TheRelayLogShowsEverySwitchAndTheContacts) {
   DaemonUnderTest daemon;
   const json relays = body_of(daemon.get("/sim/relays"));

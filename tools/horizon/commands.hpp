@@ -39,4 +39,9 @@ void add_eval_command(CLI::App& app, Action& run);
 // in turn and print a verdict per lamp (tools/lib hw_check.hpp).
 void add_hw_check_command(CLI::App& app, Action& run);
 
+// The commands that drive horizond (client_commands.cpp, docs/api.md):
+// `horizon calibrate|capture [--name N] [--yes]`, `resume ID [--yes]`, `cancel`,
+// `status [--json]` and `sessions [--json]`, each with --url and --token-file.
+void add_client_commands(CLI::App& app, Action& run);
+
 }  // namespace horizon::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   Action run;
   // Subcommands register here.
   add_check_config_command(app, run);
+  add_client_commands(app, run);
   add_eval_command(app, run);
   add_hw_check_command(app, run);
   add_inspect_command(app, run);

@@ -1,0 +1,85 @@
+#include <string>
+
+#include "horizon/client/daemon_client.hpp"
+#include "http.hpp"
+
+namespace horizon::client {
+namespace detail {
+namespace {
+
+// Ordinary requests answer at once; a start that checks free disk space or a
+// relight may take seconds, never this long.
+constexpr int kRequestReadTimeoutS = 30;
+
+}  // namespace
+
+std::unique_ptr<httplib::Client> open_http(const Endpoint& endpoint, int read_timeout_s) {
+  auto http = std::make_unique<httplib::Client>(endpoint.url);
+  if (!http->is_valid()) throw ClientError("cannot use the daemon address " + endpoint.url);
+  http->set_connection_timeout(5, 0);
+  http->set_read_timeout(read_timeout_s, 0);
+  http->set_write_timeout(5, 0);
+  if (!endpoint.token.empty()) http->set_bearer_token_auth(endpoint.token);
+  return http;
+}
+
+void throw_transport_error(const Endpoint& endpoint, httplib::Error error) {
+  if (error == httplib::Error::Connection || error == httplib::Error::ConnectionTimeout) {
+    throw DaemonUnreachable(unreachable_message(endpoint.url));
+  }
+  throw ClientError("lost the connection to horizond at " + endpoint.url + " (" +
+                    httplib::to_string(error) + ")");
+}
+
+void throw_api_failure(int status, const std::string& body) {
+  const nlohmann::json reply = nlohmann::json::parse(body, nullptr, false);
+  if (reply.is_object() && reply.contains("message") && reply["message"].is_string()) {
+    const std::string code = reply.value("code", std::string("http_") + std::to_string(status));
+    throw ApiFailure(status, code, reply["message"].get<std::string>());
+  }
+  const std::string start = body.substr(0, 200);
+  throw ApiFailure(status, "http_" + std::to_string(status),
+                   "horizond answered HTTP " + std::to_string(status) +
+                       (start.empty() ? std::string() : ": " + start));
+}
+
+}  // namespace detail
+
+struct DaemonClient::Http {
+  std::unique_ptr<httplib::Client> client;
+};
+
+namespace {
+
+nlohmann::json reply_json(const httplib::Result& result, const Endpoint& endpoint) {
+  if (!result) detail::throw_transport_error(endpoint, result.error());
+  if (result->status < 200 || result->status > 299) {
+    detail::throw_api_failure(result->status, result->body);
+  }
+  if (result->body.empty()) return nlohmann::json::object();
+  nlohmann::json reply = nlohmann::json::parse(result->body, nullptr, false);
+  if (reply.is_discarded()) {
+    throw ClientError("horizond at " + endpoint.url + " answered something that is not JSON");
+  }
+  return reply;
+}
+
+}  // namespace
+
+DaemonClient::DaemonClient(Endpoint endpoint)
+    : endpoint_(std::move(endpoint)),
+      http_(std::make_unique<Http>(
+          Http{detail::open_http(endpoint_, detail::kRequestReadTimeoutS)})) {}
+
+DaemonClient::~DaemonClient() = default;
+
+nlohmann::json DaemonClient::get(const std::string& path) {
+  return reply_json(http_->client->Get(path.c_str()), endpoint_);
+}
+
+nlohmann::json DaemonClient::post(const std::string& path, const nlohmann::json& body) {
+  // Always a body with its Content-Length: the daemon refuses a POST without one (411).
+  return reply_json(http_->client->Post(path.c_str(), body.dump(), "application/json"), endpoint_);
+}
+
+}  // namespace horizon::client

@@ -1,0 +1,301 @@
+// Follows one job from its start request to its job_done event (docs/api.md
+// "Events"). The event stream is opened before the job is started, so not
+// even the job's first prompt can be missed.
+
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "horizon/client/event_stream.hpp"
+#include "horizon/client/job.hpp"
+#include "json_fields.hpp"
+
+namespace horizon::client {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+// How often the loop looks at Ctrl-C and the terminal while no event comes.
+constexpr auto kTick = 100ms;
+
+std::string start_path(const JobRequest& request) {
+  switch (request.kind) {
+    case JobKind::Calibration:
+      return "/calibrations";
+    case JobKind::Capture:
+      return "/sessions";
+    case JobKind::Resume:
+      return "/sessions/" + request.session_id + "/resume";
+  }
+  return "/sessions";
+}
+
+json start_body(const JobRequest& request) {
+  json body = json::object();
+  if (request.kind != JobKind::Resume && !request.name.empty()) body["name"] = request.name;
+  return body;
+}
+
+struct PendingPrompt {
+  std::uint64_t id = 0;
+  std::string message;
+  bool answered = false;
+};
+
+class JobFollower {
+ public:
+  JobFollower(DaemonClient& daemon, const JobRequest& request, const JobOptions& options,
+              JobDisplay& display, OperatorConsole& console, std::ostream& out,
+              std::ostream& errors, const std::atomic<bool>& interrupted)
+      : daemon_(daemon),
+        request_(request),
+        options_(options),
+        display_(display),
+        console_(console),
+        out_(out),
+        errors_(errors),
+        interrupted_(interrupted),
+        kind_(job_kind_name(request.kind)) {}
+
+  int run();
+
+ private:
+  bool handle(const ServerEvent& event);  // true when the job ended
+  void on_prompt(const json& data);
+  void answer_prompt();
+  void ask_console();
+  int finish(const json& data);
+  void report_complete();
+  int cancel_job(EventStream& stream);
+  bool ours(const json& data) const { return string_field(data, "id") == job_id_; }
+
+  DaemonClient& daemon_;
+  const JobRequest& request_;
+  const JobOptions& options_;
+  JobDisplay& display_;
+  OperatorConsole& console_;
+  std::ostream& out_;
+  std::ostream& errors_;
+  const std::atomic<bool>& interrupted_;
+  std::string kind_;
+  std::string job_id_;
+  std::optional<PendingPrompt> prompt_;
+  bool console_closed_ = false;
+  int result_ = kJobFailed;
+};
+
+int JobFollower::run() {
+  // A daemon that states the newest event's number lets the stream start
+  // exactly there; otherwise the stream's default (only new events) does,
+  // since the stream is open before the job starts.
+  const json status = daemon_.get("/status");
+  std::optional<std::uint64_t> after;
+  if (const auto last = number_field(status, "last_event")) after = static_cast<std::uint64_t>(*last);
+  EventStream stream(daemon_.endpoint(), after);
+  if (!stream.wait_connected(options_.stream_timeout)) {
+    errors_ << "horizon: " << stream.failure().value_or("no event stream") << "\n";
+    return kJobFailed;
+  }
+  if (interrupted_) return kJobInterrupted;
+  const json started = daemon_.post(start_path(request_), start_body(request_));
+  job_id_ = string_field(started, "id");
+  if (job_id_.empty()) job_id_ = request_.session_id;
+  display_.line(kind_ + " " + job_id_ + " started");
+  while (true) {
+    if (interrupted_) return cancel_job(stream);
+    const bool asking = prompt_ && !prompt_->answered && !options_.assume_yes && !console_closed_;
+    if (const auto event = stream.next(asking ? 0ms : kTick)) {
+      if (handle(*event)) return result_;
+      continue;
+    }
+    if (const auto why = stream.failure()) {
+      display_.line("");
+      errors_ << "horizon: " << *why << "\n";
+      return kJobFailed;
+    }
+    if (asking) ask_console();
+  }
+}
+
+bool JobFollower::handle(const ServerEvent& event) {
+  const json& data = event.data;
+  if (event.type == "progress" && ours(data)) {
+    std::string step = string_field(data, "step");
+    if (step.empty()) step = string_field(data, "lamp");
+    const auto done = number_field(data, "images_done");
+    const auto total = number_field(data, "images_total");
+    if (done && total && *total > 0) {
+      step += " (" + std::to_string(std::lround(*done)) + "/" + std::to_string(std::lround(*total)) +
+              " images)";
+    }
+    display_.progress(step, number_field(data, "fraction").value_or(0.0));
+  } else if (event.type == "prompt") {
+    on_prompt(data);
+  } else if (event.type == "prompt_closed") {
+    const auto id = number_field(data, "id");
+    if (prompt_ && id && static_cast<std::uint64_t>(*id) == prompt_->id) {
+      const std::string outcome = string_field(data, "outcome");
+      if (!prompt_->answered || outcome != "continue") display_.line("prompt closed: " + outcome);
+      prompt_.reset();
+    }
+  } else if (event.type == "warning") {
+    display_.line("warning: " + string_field(data, "message"));
+  } else if (event.type == "fault") {
+    display_.line("fault: " + string_field(data, "message"));
+  } else if (event.type == "job_done" && ours(data)) {
+    result_ = finish(data);
+    return true;
+  }
+  return false;
+}
+
+void JobFollower::on_prompt(const json& data) {
+  prompt_ = PendingPrompt{static_cast<std::uint64_t>(number_field(data, "id").value_or(0)),
+                          string_field(data, "message")};
+  display_.line(prompt_->message);
+  if (options_.assume_yes) {
+    display_.line("  continuing (--yes)");
+    answer_prompt();
+  } else if (!console_closed_) {
+    display_.line("  press Enter when ready (Ctrl-C cancels the job)");
+  }
+}
+
+void JobFollower::answer_prompt() {
+  prompt_->answered = true;
+  try {
+    daemon_.post("/continue", json{{"prompt_id", prompt_->id}});
+  } catch (const ApiFailure& refusal) {
+    // Answered already at the bench (its button) or in a browser: nothing to do.
+    if (refusal.code() != "no_prompt") display_.line("could not answer: " + std::string(refusal.what()));
+  }
+}
+
+void JobFollower::ask_console() {
+  switch (console_.wait(kTick)) {
+    case OperatorConsole::Answer::Continue:
+      answer_prompt();
+      break;
+    case OperatorConsole::Answer::Closed:
+      console_closed_ = true;
+      display_.line("  no terminal to answer from: press the bench's continue button (Ctrl-C cancels)");
+      break;
+    case OperatorConsole::Answer::Nothing:
+      break;
+  }
+}
+
+int JobFollower::finish(const json& data) {
+  const std::string state = string_field(data, "state");
+  display_.line("");
+  if (state == "complete") {
+    report_complete();
+    return kJobComplete;
+  }
+  const json failure = data.is_object() && data.contains("failure") ? data["failure"] : json();
+  std::string why = string_field(failure, "message");
+  const std::string code = string_field(failure, "code");
+  if (!code.empty()) why += (why.empty() ? "" : " ") + std::string("(") + code + ")";
+  if (state == "interrupted") {
+    errors_ << "horizon: " << kind_ << " " << job_id_ << " was interrupted"
+            << (why.empty() ? "" : ": " + why) << "; finish it with `horizon resume " << job_id_
+            << "`\n";
+  } else {
+    errors_ << "horizon: " << kind_ << " " << job_id_ << " " << (state.empty() ? "failed" : state)
+            << (why.empty() ? "" : ": " + why) << "\n";
+  }
+  return kJobFailed;
+}
+
+void JobFollower::report_complete() {
+  const std::string& url = daemon_.endpoint().url;
+  if (request_.kind == JobKind::Calibration) {
+    out_ << "calibration " << job_id_ << " complete: new captures use it\n"
+         << "  " << url << "/calibrations/" << job_id_ << "\n";
+    return;
+  }
+  // The folder is worth printing when the daemon says where it is (same machine).
+  std::string folder;
+  try {
+    const json session = daemon_.get("/sessions/" + job_id_);
+    for (const char* key : {"folder", "path", "dir"}) {
+      if (folder.empty()) folder = string_field(session, key);
+    }
+  } catch (const ClientError&) {
+  }
+  out_ << "session " << job_id_ << " complete\n";
+  if (!folder.empty()) {
+    out_ << "  session: " << folder << "\n"
+         << "  maps:    " << folder << "/maps\n"
+         << "  preview: " << folder << "/maps/preview.png\n";
+  }
+  out_ << "  maps.json: " << url << "/sessions/" << job_id_ << "/maps/maps.json\n"
+       << "  preview:   " << url << "/sessions/" << job_id_ << "/preview.png\n";
+}
+
+int JobFollower::cancel_job(EventStream& stream) {
+  display_.line("");
+  if (job_id_.empty()) return kJobInterrupted;
+  errors_ << "horizon: interrupted: cancelling " << kind_ << " " << job_id_
+          << " (horizond switches every lamp off)\n";
+  try {
+    daemon_.post("/cancel");
+  } catch (const ClientError& error) {
+    errors_ << "horizon: the cancel failed: " << error.what()
+            << "; if a lamp stays on, run `horizond --all-off --config RIG.json`\n";
+    return kJobInterrupted;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + options_.cancel_wait;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const auto event = stream.next(kTick);
+    if (!event) {
+      if (stream.failure()) break;
+      continue;
+    }
+    if (event->type == "job_done" && ours(event->data)) {
+      finish(event->data);
+      return kJobInterrupted;
+    }
+  }
+  errors_ << "horizon: asked horizond to cancel; see `horizon status`\n";
+  return kJobInterrupted;
+}
+
+}  // namespace
+
+const char* job_kind_name(JobKind kind) {
+  switch (kind) {
+    case JobKind::Calibration:
+      return "calibration";
+    case JobKind::Capture:
+      return "capture";
+    case JobKind::Resume:
+      return "resume";
+  }
+  return "job";
+}
+
+void PlainDisplay::progress(const std::string& step, double fraction) {
+  if (step == last_step_) return;
+  last_step_ = step;
+  out_ << "  " << step << " (" << std::lround(std::clamp(fraction, 0.0, 1.0) * 100.0) << "%)\n";
+}
+
+void PlainDisplay::line(const std::string& text) {
+  if (!text.empty()) out_ << text << "\n";
+}
+
+int run_job(DaemonClient& daemon, const JobRequest& request, const JobOptions& options,
+            JobDisplay& display, OperatorConsole& console, std::ostream& out, std::ostream& errors,
+            const std::atomic<bool>& interrupted) {
+  try {
+    return JobFollower(daemon, request, options, display, console, out, errors, interrupted).run();
+  } catch (const ClientError& error) {
+    display.line("");
+    errors << "horizon: " << error.what() << "\n";
+    return kJobFailed;
+  }
+}
+
+}  // namespace horizon::client

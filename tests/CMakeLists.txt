@@ -46,6 +46,8 @@ horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 # are tests/daemon/store_*.cpp.
 horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
                    horizon_daemon_store PkgConfig::HTTPLIB)
+# The `horizon` client commands against a fake horizond on loopback (horizon/client/).
+horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
 # `horizon hw-check`'s capture sequence and verdicts on the sim bench (horizon/tools/hw_check.hpp).

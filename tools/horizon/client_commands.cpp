@@ -56,7 +56,8 @@ void add_query_command(CLI::App& app, Action& run, const std::string& name,
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(name, description);
-  if (has_json) command->add_flag("--json", options->json, "print the daemon's JSON as it is");
+  if (has_json)
+    command->add_flag("--json", options->json, "print the daemon's JSON as it is");
   options->daemon.add_to(*command);
   command->callback([&run, options, body] {
     run = [options, body] {
@@ -77,8 +78,8 @@ void add_client_commands(CLI::App& app, Action& run) {
                   "lamp), then its maps and a relit preview");
   add_job_command(app, run, client::JobKind::Resume, "resume",
                   "Finish an interrupted or failed session: capture only its missing images");
-  add_query_command(app, run, "cancel", "Cancel horizond's running job; every lamp goes off",
-                    false, [](client::DaemonClient& daemon, bool) {
+  add_query_command(app, run, "cancel", "Cancel horizond's running job; every lamp goes off", false,
+                    [](client::DaemonClient& daemon, bool) {
                       return client::run_cancel(daemon, std::cout, std::cerr);
                     });
   add_query_command(app, run, "status",

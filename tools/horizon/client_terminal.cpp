@@ -12,7 +12,9 @@ namespace {
 std::atomic<bool> interrupted_flag{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
 
-extern "C" void on_interrupt(int /*signal*/) { interrupted_flag.store(true); }
+extern "C" void on_interrupt(int /*signal*/) {
+  interrupted_flag.store(true);
+}
 
 struct sigaction previous_int;
 struct sigaction previous_term;
@@ -20,7 +22,8 @@ struct sigaction previous_term;
 }  // namespace
 
 void BarDisplay::progress(const std::string& step, double fraction) {
-  if (!bar_) bar_ = std::make_unique<ProgressBar>(task_);
+  if (!bar_)
+    bar_ = std::make_unique<ProgressBar>(task_);
   bar_->update(step, fraction);
 }
 
@@ -29,18 +32,22 @@ void BarDisplay::line(const std::string& text) {
     bar_->finish();
     bar_.reset();
   }
-  if (!text.empty()) std::cerr << text << "\n" << std::flush;
+  if (!text.empty())
+    std::cerr << text << "\n" << std::flush;
 }
 
 client::OperatorConsole::Answer StdinConsole::wait(std::chrono::milliseconds timeout) {
   pollfd input{STDIN_FILENO, POLLIN, 0};
   const int ready = poll(&input, 1, static_cast<int>(timeout.count()));
-  if (ready <= 0) return Answer::Nothing;  // timeout, or Ctrl-C (EINTR)
+  if (ready <= 0)
+    return Answer::Nothing;  // timeout, or Ctrl-C (EINTR)
   char buffer[256];
   const ssize_t got = read(STDIN_FILENO, buffer, sizeof buffer);
-  if (got == 0 || (got < 0 && errno != EINTR && errno != EAGAIN)) return Answer::Closed;
+  if (got == 0 || (got < 0 && errno != EINTR && errno != EAGAIN))
+    return Answer::Closed;
   for (ssize_t i = 0; i < got; ++i) {
-    if (buffer[i] == '\n') return Answer::Continue;
+    if (buffer[i] == '\n')
+      return Answer::Continue;
   }
   return Answer::Nothing;
 }
@@ -61,7 +68,9 @@ InterruptGuard::~InterruptGuard() {
   sigaction(SIGTERM, &previous_term, nullptr);
 }
 
-const std::atomic<bool>& InterruptGuard::interrupted() const { return interrupted_flag; }
+const std::atomic<bool>& InterruptGuard::interrupted() const {
+  return interrupted_flag;
+}
 
 void DaemonOptions::add_to(CLI::App& command) {
   command.add_option("--url", url,
@@ -73,8 +82,10 @@ void DaemonOptions::add_to(CLI::App& command) {
 
 client::Endpoint DaemonOptions::endpoint() const {
   client::EndpointOptions options;
-  if (!url.empty()) options.url = url;
-  if (!token_file.empty()) options.token_file = token_file;
+  if (!url.empty())
+    options.url = url;
+  if (!token_file.empty())
+    options.token_file = token_file;
   return client::resolve_endpoint(options);
 }
 

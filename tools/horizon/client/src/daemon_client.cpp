@@ -1,6 +1,7 @@
+#include "horizon/client/daemon_client.hpp"
+
 #include <string>
 
-#include "horizon/client/daemon_client.hpp"
 #include "http.hpp"
 
 namespace horizon::client {
@@ -15,11 +16,13 @@ constexpr int kRequestReadTimeoutS = 30;
 
 std::unique_ptr<httplib::Client> open_http(const Endpoint& endpoint, int read_timeout_s) {
   auto http = std::make_unique<httplib::Client>(endpoint.url);
-  if (!http->is_valid()) throw ClientError("cannot use the daemon address " + endpoint.url);
+  if (!http->is_valid())
+    throw ClientError("cannot use the daemon address " + endpoint.url);
   http->set_connection_timeout(5, 0);
   http->set_read_timeout(read_timeout_s, 0);
   http->set_write_timeout(5, 0);
-  if (!endpoint.token.empty()) http->set_bearer_token_auth(endpoint.token);
+  if (!endpoint.token.empty())
+    http->set_bearer_token_auth(endpoint.token);
   return http;
 }
 
@@ -52,11 +55,13 @@ struct DaemonClient::Http {
 namespace {
 
 nlohmann::json reply_json(const httplib::Result& result, const Endpoint& endpoint) {
-  if (!result) detail::throw_transport_error(endpoint, result.error());
+  if (!result)
+    detail::throw_transport_error(endpoint, result.error());
   if (result->status < 200 || result->status > 299) {
     detail::throw_api_failure(result->status, result->body);
   }
-  if (result->body.empty()) return nlohmann::json::object();
+  if (result->body.empty())
+    return nlohmann::json::object();
   nlohmann::json reply = nlohmann::json::parse(result->body, nullptr, false);
   if (reply.is_discarded()) {
     throw ClientError("horizond at " + endpoint.url + " answered something that is not JSON");

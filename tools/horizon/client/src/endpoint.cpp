@@ -10,13 +10,15 @@ namespace {
 
 std::string trimmed(const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
+  if (first == std::string::npos)
+    return "";
   const auto last = text.find_last_not_of(" \t\r\n");
   return text.substr(first, last - first + 1);
 }
 
 std::string checked_url(std::string url, const std::string& source) {
-  while (!url.empty() && url.back() == '/') url.pop_back();
+  while (!url.empty() && url.back() == '/')
+    url.pop_back();
   // httplib takes scheme://host:port only; a path would be silently dropped.
   static const std::regex form(R"(^https?://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+)(:[0-9]{1,5})?$)");
   if (!std::regex_match(url, form)) {
@@ -47,7 +49,8 @@ std::string read_token(const std::string& file, const std::string& source) {
 Environment process_environment() {
   return [](const std::string& name) -> std::optional<std::string> {
     const char* value = std::getenv(name.c_str());
-    if (value == nullptr || *value == '\0') return std::nullopt;
+    if (value == nullptr || *value == '\0')
+      return std::nullopt;
     return std::string(value);
   };
 }

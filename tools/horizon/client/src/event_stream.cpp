@@ -1,6 +1,7 @@
+#include "horizon/client/event_stream.hpp"
+
 #include <chrono>
 
-#include "horizon/client/event_stream.hpp"
 #include "http.hpp"
 
 namespace horizon::client {
@@ -24,14 +25,16 @@ EventStream::EventStream(Endpoint endpoint, std::optional<std::uint64_t> after)
 
 EventStream::~EventStream() {
   stop();
-  if (thread_.joinable()) thread_.join();
+  if (thread_.joinable())
+    thread_.join();
 }
 
 void EventStream::stop() {
   std::lock_guard lock(mutex_);
   stopping_ = true;
   // Shuts the socket down, which wakes the reading thread at once.
-  if (current_http_ != nullptr) current_http_->stop();
+  if (current_http_ != nullptr)
+    current_http_->stop();
   changed_.notify_all();
 }
 
@@ -47,7 +50,8 @@ bool EventStream::wait_connected(std::chrono::milliseconds timeout) {
 std::optional<ServerEvent> EventStream::next(std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   changed_.wait_for(lock, timeout, [this] { return !queue_.empty() || failure_ || stopping_; });
-  if (queue_.empty()) return std::nullopt;
+  if (queue_.empty())
+    return std::nullopt;
   ServerEvent event = std::move(queue_.front());
   queue_.pop_front();
   return event;
@@ -56,13 +60,15 @@ std::optional<ServerEvent> EventStream::next(std::chrono::milliseconds timeout) 
 std::optional<std::string> EventStream::failure() const {
   std::lock_guard lock(mutex_);
   // Events already received still count: report the end only once they are read.
-  if (!queue_.empty()) return std::nullopt;
+  if (!queue_.empty())
+    return std::nullopt;
   return failure_;
 }
 
 void EventStream::fail(std::string why) {
   std::lock_guard lock(mutex_);
-  if (!failure_) failure_ = std::move(why);
+  if (!failure_)
+    failure_ = std::move(why);
   changed_.notify_all();
 }
 
@@ -76,7 +82,8 @@ void EventStream::run() {
   while (true) {
     const Outcome outcome = follow_once();
     std::unique_lock lock(mutex_);
-    if (outcome == Outcome::Stop || stopping_ || failure_) return;
+    if (outcome == Outcome::Stop || stopping_ || failure_)
+      return;
     attempts_without_stream = outcome == Outcome::StreamEnded ? 0 : attempts_without_stream + 1;
     if (attempts_without_stream >= kMaxReconnects) {
       lock.unlock();
@@ -99,7 +106,8 @@ EventStream::Outcome EventStream::follow_once() {
   const std::string path = events_path();
   {
     std::lock_guard lock(mutex_);
-    if (stopping_) return Outcome::Stop;
+    if (stopping_)
+      return Outcome::Stop;
     current_http_ = http.get();
   }
   int status = 0;
@@ -123,11 +131,13 @@ EventStream::Outcome EventStream::follow_once() {
     std::vector<ServerEvent> events = parser.feed(std::string_view(data, length));
     std::lock_guard lock(mutex_);
     for (ServerEvent& event : events) {
-      if (event.id) last_id_ = event.id;
+      if (event.id)
+        last_id_ = event.id;
       queue_.push_back(std::move(event));
       delivered = true;
     }
-    if (!events.empty()) changed_.notify_all();
+    if (!events.empty())
+      changed_.notify_all();
     return !stopping_;
   };
   const httplib::Result result =
@@ -136,7 +146,8 @@ EventStream::Outcome EventStream::follow_once() {
   {
     std::lock_guard lock(mutex_);
     current_http_ = nullptr;
-    if (stopping_) return Outcome::Stop;
+    if (stopping_)
+      return Outcome::Stop;
     ever_connected = connected_;
   }
   if (status != 0 && status != 200) {

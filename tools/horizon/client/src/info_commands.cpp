@@ -10,16 +10,18 @@ namespace {
 using nlohmann::json;
 
 const json& session_list(const json& reply) {
-  if (reply.is_object() && reply.contains("sessions")) return reply["sessions"];
+  if (reply.is_object() && reply.contains("sessions"))
+    return reply["sessions"];
   return reply;
 }
 
 std::string note_of(const json& session) {
-  const json failure = session.is_object() && session.contains("failure") ? session["failure"]
-                                                                          : json();
+  const json failure =
+      session.is_object() && session.contains("failure") ? session["failure"] : json();
   std::string note = string_field(failure, "message");
   const std::string code = string_field(failure, "code");
-  if (!code.empty()) note = code + (note.empty() ? "" : ": " + note);
+  if (!code.empty())
+    note = code + (note.empty() ? "" : ": " + note);
   if (note.empty() && string_field(session, "state") == "interrupted") {
     note = "resume with `horizon resume " + string_field(session, "id") + "`";
   }
@@ -38,12 +40,13 @@ std::string format_sessions(const json& reply) {
     id_width = std::max(id_width, string_field(session, "id").size());
   }
   std::ostringstream out;
-  out << std::left << std::setw(static_cast<int>(id_width + 2)) << "ID" << std::setw(13)
-      << "STATE" << std::setw(22) << "CREATED" << "NOTE\n";
+  out << std::left << std::setw(static_cast<int>(id_width + 2)) << "ID" << std::setw(13) << "STATE"
+      << std::setw(22) << "CREATED"
+      << "NOTE\n";
   for (const json& session : sessions) {
-    out << std::setw(static_cast<int>(id_width + 2)) << string_field(session, "id")
-        << std::setw(13) << string_field(session, "state") << std::setw(22)
-        << string_field(session, "created") << note_of(session) << "\n";
+    out << std::setw(static_cast<int>(id_width + 2)) << string_field(session, "id") << std::setw(13)
+        << string_field(session, "state") << std::setw(22) << string_field(session, "created")
+        << note_of(session) << "\n";
   }
   return out.str();
 }
@@ -74,7 +77,8 @@ int run_cancel(DaemonClient& daemon, std::ostream& out, std::ostream& errors) {
   try {
     const json reply = daemon.post("/cancel");
     std::string what = string_field(reply, "id");
-    if (const std::string job = string_field(reply, "job"); !job.empty()) what = job + " " + what;
+    if (const std::string job = string_field(reply, "job"); !job.empty())
+      what = job + " " + what;
     out << "cancelled" << (what.empty() ? " the running job" : " " + what)
         << ": horizond switched every lamp off\n";
     return 0;

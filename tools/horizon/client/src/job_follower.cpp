@@ -33,7 +33,8 @@ std::string start_path(const JobRequest& request) {
 
 json start_body(const JobRequest& request) {
   json body = json::object();
-  if (request.kind != JobKind::Resume && !request.name.empty()) body["name"] = request.name;
+  if (request.kind != JobKind::Resume && !request.name.empty())
+    body["name"] = request.name;
   return body;
 }
 
@@ -91,22 +92,27 @@ int JobFollower::run() {
   // since the stream is open before the job starts.
   const json status = daemon_.get("/status");
   std::optional<std::uint64_t> after;
-  if (const auto last = number_field(status, "last_event")) after = static_cast<std::uint64_t>(*last);
+  if (const auto last = number_field(status, "last_event"))
+    after = static_cast<std::uint64_t>(*last);
   EventStream stream(daemon_.endpoint(), after);
   if (!stream.wait_connected(options_.stream_timeout)) {
     errors_ << "horizon: " << stream.failure().value_or("no event stream") << "\n";
     return kJobFailed;
   }
-  if (interrupted_) return kJobInterrupted;
+  if (interrupted_)
+    return kJobInterrupted;
   const json started = daemon_.post(start_path(request_), start_body(request_));
   job_id_ = string_field(started, "id");
-  if (job_id_.empty()) job_id_ = request_.session_id;
+  if (job_id_.empty())
+    job_id_ = request_.session_id;
   display_.line(kind_ + " " + job_id_ + " started");
   while (true) {
-    if (interrupted_) return cancel_job(stream);
+    if (interrupted_)
+      return cancel_job(stream);
     const bool asking = prompt_ && !prompt_->answered && !options_.assume_yes && !console_closed_;
     if (const auto event = stream.next(asking ? 0ms : kTick)) {
-      if (handle(*event)) return result_;
+      if (handle(*event))
+        return result_;
       continue;
     }
     if (const auto why = stream.failure()) {
@@ -114,7 +120,8 @@ int JobFollower::run() {
       errors_ << "horizon: " << *why << "\n";
       return kJobFailed;
     }
-    if (asking) ask_console();
+    if (asking)
+      ask_console();
   }
 }
 
@@ -122,12 +129,13 @@ bool JobFollower::handle(const ServerEvent& event) {
   const json& data = event.data;
   if (event.type == "progress" && ours(data)) {
     std::string step = string_field(data, "step");
-    if (step.empty()) step = string_field(data, "lamp");
+    if (step.empty())
+      step = string_field(data, "lamp");
     const auto done = number_field(data, "images_done");
     const auto total = number_field(data, "images_total");
     if (done && total && *total > 0) {
-      step += " (" + std::to_string(std::lround(*done)) + "/" + std::to_string(std::lround(*total)) +
-              " images)";
+      step += " (" + std::to_string(std::lround(*done)) + "/" +
+              std::to_string(std::lround(*total)) + " images)";
     }
     display_.progress(step, number_field(data, "fraction").value_or(0.0));
   } else if (event.type == "prompt") {
@@ -136,7 +144,8 @@ bool JobFollower::handle(const ServerEvent& event) {
     const auto id = number_field(data, "id");
     if (prompt_ && id && static_cast<std::uint64_t>(*id) == prompt_->id) {
       const std::string outcome = string_field(data, "outcome");
-      if (!prompt_->answered || outcome != "continue") display_.line("prompt closed: " + outcome);
+      if (!prompt_->answered || outcome != "continue")
+        display_.line("prompt closed: " + outcome);
       prompt_.reset();
     }
   } else if (event.type == "warning") {
@@ -168,7 +177,8 @@ void JobFollower::answer_prompt() {
     daemon_.post("/continue", json{{"prompt_id", prompt_->id}});
   } catch (const ApiFailure& refusal) {
     // Answered already at the bench (its button) or in a browser: nothing to do.
-    if (refusal.code() != "no_prompt") display_.line("could not answer: " + std::string(refusal.what()));
+    if (refusal.code() != "no_prompt")
+      display_.line("could not answer: " + std::string(refusal.what()));
   }
 }
 
@@ -179,7 +189,8 @@ void JobFollower::ask_console() {
       break;
     case OperatorConsole::Answer::Closed:
       console_closed_ = true;
-      display_.line("  no terminal to answer from: press the bench's continue button (Ctrl-C cancels)");
+      display_.line(
+          "  no terminal to answer from: press the bench's continue button (Ctrl-C cancels)");
       break;
     case OperatorConsole::Answer::Nothing:
       break;
@@ -196,7 +207,8 @@ int JobFollower::finish(const json& data) {
   const json failure = data.is_object() && data.contains("failure") ? data["failure"] : json();
   std::string why = string_field(failure, "message");
   const std::string code = string_field(failure, "code");
-  if (!code.empty()) why += (why.empty() ? "" : " ") + std::string("(") + code + ")";
+  if (!code.empty())
+    why += (why.empty() ? "" : " ") + std::string("(") + code + ")";
   if (state == "interrupted") {
     errors_ << "horizon: " << kind_ << " " << job_id_ << " was interrupted"
             << (why.empty() ? "" : ": " + why) << "; finish it with `horizon resume " << job_id_
@@ -220,7 +232,8 @@ void JobFollower::report_complete() {
   try {
     const json session = daemon_.get("/sessions/" + job_id_);
     for (const char* key : {"folder", "path", "dir"}) {
-      if (folder.empty()) folder = string_field(session, key);
+      if (folder.empty())
+        folder = string_field(session, key);
     }
   } catch (const ClientError&) {
   }
@@ -236,7 +249,8 @@ void JobFollower::report_complete() {
 
 int JobFollower::cancel_job(EventStream& stream) {
   display_.line("");
-  if (job_id_.empty()) return kJobInterrupted;
+  if (job_id_.empty())
+    return kJobInterrupted;
   errors_ << "horizon: interrupted: cancelling " << kind_ << " " << job_id_
           << " (horizond switches every lamp off)\n";
   try {
@@ -250,7 +264,8 @@ int JobFollower::cancel_job(EventStream& stream) {
   while (std::chrono::steady_clock::now() < deadline) {
     const auto event = stream.next(kTick);
     if (!event) {
-      if (stream.failure()) break;
+      if (stream.failure())
+        break;
       continue;
     }
     if (event->type == "job_done" && ours(event->data)) {
@@ -277,13 +292,15 @@ const char* job_kind_name(JobKind kind) {
 }
 
 void PlainDisplay::progress(const std::string& step, double fraction) {
-  if (step == last_step_) return;
+  if (step == last_step_)
+    return;
   last_step_ = step;
   out_ << "  " << step << " (" << std::lround(std::clamp(fraction, 0.0, 1.0) * 100.0) << "%)\n";
 }
 
 void PlainDisplay::line(const std::string& text) {
-  if (!text.empty()) out_ << text << "\n";
+  if (!text.empty())
+    out_ << text << "\n";
 }
 
 int run_job(DaemonClient& daemon, const JobRequest& request, const JobOptions& options,

@@ -14,7 +14,8 @@ std::vector<ServerEvent> SseParser::feed(std::string_view bytes) {
   for (std::size_t end; (end = partial_line_.find('\n', start)) != std::string::npos;
        start = end + 1) {
     std::string_view line(partial_line_.data() + start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (!line.empty() && line.back() == '\r')
+      line.remove_suffix(1);
     take_line(line, complete);
   }
   partial_line_.erase(0, start);
@@ -25,7 +26,8 @@ void SseParser::take_line(std::string_view line, std::vector<ServerEvent>& compl
   if (line.empty()) {
     if (has_data_) {
       event_.data = nlohmann::json::parse(data_, nullptr, false);
-      if (event_.data.is_discarded()) event_.data = data_;
+      if (event_.data.is_discarded())
+        event_.data = data_;
       complete.push_back(std::move(event_));
     }
     event_ = ServerEvent{};
@@ -33,14 +35,17 @@ void SseParser::take_line(std::string_view line, std::vector<ServerEvent>& compl
     has_data_ = false;
     return;
   }
-  if (line.front() == ':') return;
+  if (line.front() == ':')
+    return;
   const std::size_t colon = line.find(':');
   const std::string_view field = line.substr(0, colon);
-  std::string_view value = colon == std::string_view::npos ? std::string_view{}
-                                                           : line.substr(colon + 1);
-  if (!value.empty() && value.front() == ' ') value.remove_prefix(1);
+  std::string_view value =
+      colon == std::string_view::npos ? std::string_view{} : line.substr(colon + 1);
+  if (!value.empty() && value.front() == ' ')
+    value.remove_prefix(1);
   if (field == "data") {
-    if (has_data_) data_ += '\n';
+    if (has_data_)
+      data_ += '\n';
     data_.append(value);
     has_data_ = true;
   } else if (field == "event") {
@@ -48,7 +53,8 @@ void SseParser::take_line(std::string_view line, std::vector<ServerEvent>& compl
   } else if (field == "id") {
     std::uint64_t id = 0;
     const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), id);
-    if (error == std::errc{} && end == value.data() + value.size()) event_.id = id;
+    if (error == std::errc{} && end == value.data() + value.size())
+      event_.id = id;
   }
 }
 

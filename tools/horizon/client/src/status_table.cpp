@@ -12,27 +12,32 @@ using nlohmann::json;
 
 const json& member(const json& object, const char* key) {
   static const json null;
-  if (!object.is_object()) return null;
+  if (!object.is_object())
+    return null;
   const auto it = object.find(key);
   return it == object.end() ? null : *it;
 }
 
 void row(std::ostream& out, const std::string& label, const std::string& value) {
-  if (!value.empty()) out << std::left << std::setw(13) << (label + ":") << value << "\n";
+  if (!value.empty())
+    out << std::left << std::setw(13) << (label + ":") << value << "\n";
 }
 
 std::string failure_text(const json& failure) {
   std::string text = string_field(failure, "message");
   const std::string code = string_field(failure, "code");
-  if (!code.empty()) text += (text.empty() ? "" : " ") + ("(" + code + ")");
+  if (!code.empty())
+    text += (text.empty() ? "" : " ") + ("(" + code + ")");
   return text;
 }
 
 std::string job_text(const json& status) {
   std::string job = string_field(status, "job");
   std::string id = string_field(status, "job_id");
-  if (id.empty()) id = string_field(status, "id");
-  if (job.empty() && id.empty()) return "";
+  if (id.empty())
+    id = string_field(status, "id");
+  if (job.empty() && id.empty())
+    return "";
   return job + (job.empty() || id.empty() ? "" : " ") + id;
 }
 
@@ -52,26 +57,32 @@ std::string step_text(const json& status) {
 }
 
 std::string prompt_text(const json& prompt) {
-  if (!prompt.is_object()) return "";
+  if (!prompt.is_object())
+    return "";
   std::string text = string_field(prompt, "message");
   const std::string id = string_field(prompt, "id");
-  if (!id.empty()) text += " [prompt " + id + "; answer with Enter in `horizon capture` or the button]";
+  if (!id.empty())
+    text += " [prompt " + id + "; answer with Enter in `horizon capture` or the button]";
   return text;
 }
 
 std::string last_job_text(const json& last) {
-  if (!last.is_object()) return "";
+  if (!last.is_object())
+    return "";
   std::string text = string_field(last, "kind");
-  if (text.empty()) text = string_field(last, "job");
+  if (text.empty())
+    text = string_field(last, "job");
   text += " " + string_field(last, "id") + " " + string_field(last, "state");
   const std::string why = failure_text(member(last, "failure"));
   return why.empty() ? text : text + ": " + why;
 }
 
 std::string calibration_text(const json& calibration) {
-  if (!calibration.is_object()) return "none: run `horizon calibrate` before a capture";
+  if (!calibration.is_object())
+    return "none: run `horizon calibrate` before a capture";
   std::string text = string_field(calibration, "id");
-  if (const auto age = number_field(calibration, "age_s")) text += ", " + format_age(*age) + " old";
+  if (const auto age = number_field(calibration, "age_s"))
+    text += ", " + format_age(*age) + " old";
   const json& warning = member(calibration, "warning");
   if (warning.is_string() && !warning.get<std::string>().empty()) {
     text += " (" + warning.get<std::string>() + ")";
@@ -82,7 +93,8 @@ std::string calibration_text(const json& calibration) {
 }
 
 void lamp_table(std::ostream& out, const json& lamps) {
-  if (!lamps.is_array() || lamps.empty()) return;
+  if (!lamps.is_array() || lamps.empty())
+    return;
   out << "lamps:\n"
       << "  " << std::left << std::setw(6) << "LAMP" << std::setw(9) << "CHANNEL" << std::setw(7)
       << "STATE" << std::right << std::setw(11) << "LAMP-HOURS" << std::setw(12) << "SWITCH-ONS"
@@ -97,17 +109,19 @@ void lamp_table(std::ostream& out, const json& lamps) {
         << string_field(lamp, "channel") << std::setw(7) << (on ? (*on ? "ON" : "off") : "?")
         << std::right << std::setw(11) << hours.str() << std::setw(12)
         << string_field(lamp, "switch_ons");
-    if (bool_field(lamp, "past_rated_life").value_or(false)) out << "  past its rated life: replace the bulb";
+    if (bool_field(lamp, "past_rated_life").value_or(false))
+      out << "  past its rated life: replace the bulb";
     out << "\n";
   }
 }
 
 void warning_list(std::ostream& out, const json& warnings) {
-  if (!warnings.is_array() || warnings.empty()) return;
+  if (!warnings.is_array() || warnings.empty())
+    return;
   out << "warnings:\n";
   for (const json& warning : warnings) {
-    const std::string text = warning.is_string() ? warning.get<std::string>()
-                                                 : string_field(warning, "message");
+    const std::string text =
+        warning.is_string() ? warning.get<std::string>() : string_field(warning, "message");
     out << "  - " << text << "\n";
   }
 }
@@ -133,7 +147,8 @@ std::string format_status(const json& status) {
   std::ostringstream out;
   std::string state = string_field(status, "state");
   const std::string job = job_text(status);
-  if (!job.empty()) state += " (" + job + ")";
+  if (!job.empty())
+    state += " (" + job + ")";
   row(out, "horizond", string_field(status, "version"));
   row(out, "state", state);
   row(out, "lamp", string_field(status, "lamp"));

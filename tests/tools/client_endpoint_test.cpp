@@ -129,5 +129,17 @@ TEST(ClientEndpoint, AnApiErrorIsTheDaemonsMessage) {
   }
 }
 
+TEST(ClientCancel, CancelWhenNothingRunsIsNotAnError) {
+  fakes::FakeDaemon fake;
+  fake.on_cancel = [](fakes::FakeDaemon&, const httplib::Request&, httplib::Response& reply) {
+    reply.set_content(R"({"cancelled": false})", "application/json");
+  };
+  DaemonClient daemon(Endpoint{fake.url(), ""});
+  std::ostringstream out, errors;
+  EXPECT_EQ(run_cancel(daemon, out, errors), 0) << errors.str();
+  EXPECT_EQ(out.str(), "no job was running; every lamp is off\n");
+  EXPECT_EQ(fake.request_lines(), std::vector<std::string>{"POST /cancel"});
+}
+
 }  // namespace
 }  // namespace horizon::client

@@ -40,6 +40,8 @@ void publish_job_done(FakeDaemon& daemon, const std::string& state, json failure
   daemon.publish(
       "job_done",
       {{"job", "capture"}, {"id", daemon.job_id}, {"state", state}, {"failure", failure}});
+  // As horizond: the job slot is free, then the state says so.
+  daemon.publish("state", {{"state", "idle"}, {"job", nullptr}, {"id", ""}});
 }
 
 FakeDaemon::FakeDaemon() {
@@ -61,8 +63,7 @@ FakeDaemon::FakeDaemon() {
   };
   on_cancel = [](FakeDaemon& daemon, const httplib::Request&, httplib::Response& response) {
     publish_job_done(daemon, "interrupted", {{"code", "cancelled"}, {"message", "cancelled"}});
-    response.set_content(json{{"job", "capture"}, {"id", daemon.job_id}}.dump(),
-                         "application/json");
+    response.set_content(json{{"cancelled", true}}.dump(), "application/json");
   };
   add_routes();
   port_ = server_.bind_to_any_port("127.0.0.1");

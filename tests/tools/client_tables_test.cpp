@@ -16,11 +16,12 @@ using ::testing::Not;
 
 json capturing_status() {
   return json::parse(R"({
-    "state": "capturing", "job": "capture", "job_id": "2026-12-15T010203-small-objects",
-    "step": "target under lamp NE", "lamp": "NE", "images_done": 3, "images_total": 9,
-    "fraction": 0.4, "prompt": null,
-    "last_job": {"kind": "calibration", "id": "2026-12-15T000000", "state": "complete",
-                 "failure": null},
+    "sequencer": {
+      "state": "capturing", "job": "capture", "id": "2026-12-15T010203-small-objects",
+      "step": "target under lamp NE", "lamp": "NE", "images_done": 3, "images_total": 9,
+      "fraction": 0.4, "prompt": null,
+      "last_job": {"job": "calibration", "id": "2026-12-15T000000", "state": "complete",
+                   "failure": null}},
     "lamps": [
       {"name": "N", "channel": 0, "on": false, "on_hours": 0.25, "switch_ons": 12,
        "past_rated_life": false},
@@ -29,12 +30,13 @@ json capturing_status() {
     ],
     "calibration": {"id": "2026-12-15T000000", "age_s": 7260, "warning": false},
     "warnings": ["lamp NE is past its rated life of 2000 h"],
-    "version": "0.7.0"
+    "rig": "simulated bench", "version": "0.7.0"
   })");
 }
 
 TEST(ClientStatusTable, ShowsStateStepLampsHoursCalibrationAgeAndWarnings) {
   const std::string table = format_status(capturing_status());
+  EXPECT_THAT(table, HasSubstr("0.7.0, rig: simulated bench"));
   EXPECT_THAT(table, HasSubstr("capturing (capture 2026-12-15T010203-small-objects)"));
   EXPECT_THAT(table, HasSubstr("target under lamp NE, 3/9 images, 40% of the job"));
   EXPECT_THAT(table, HasSubstr("calibration 2026-12-15T000000 complete"));
@@ -47,6 +49,7 @@ TEST(ClientStatusTable, ShowsStateStepLampsHoursCalibrationAgeAndWarnings) {
 }
 
 TEST(ClientStatusTable, APromptAndNoCalibrationAreSpelledOut) {
+  // A flat status too, as from a daemon without the "sequencer" wrapper.
   json status = {
       {"state", "waiting_for_operator"},
       {"prompt", {{"id", 3}, {"kind", "place_target"}, {"message", "Place the target."}}},

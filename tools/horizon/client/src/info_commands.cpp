@@ -75,12 +75,13 @@ int run_sessions(DaemonClient& daemon, bool as_json, std::ostream& out, std::ost
 
 int run_cancel(DaemonClient& daemon, std::ostream& out, std::ostream& errors) {
   try {
+    // {"cancelled": false} when nothing ran: a cancel is idempotent, not an error.
     const json reply = daemon.post("/cancel");
-    std::string what = string_field(reply, "id");
-    if (const std::string job = string_field(reply, "job"); !job.empty())
-      what = job + " " + what;
-    out << "cancelled" << (what.empty() ? " the running job" : " " + what)
-        << ": horizond switched every lamp off\n";
+    if (bool_field(reply, "cancelled") == false) {
+      out << "no job was running; every lamp is off\n";
+    } else {
+      out << "cancelled the running job: horizond switched every lamp off\n";
+    }
     return 0;
   } catch (const ClientError& error) {
     errors << "horizon: " << error.what() << "\n";

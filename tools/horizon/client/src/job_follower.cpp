@@ -18,6 +18,8 @@ using nlohmann::json;
 
 // How often the loop looks at Ctrl-C and the terminal while no event comes.
 constexpr auto kTick = 100ms;
+// A daemon that does not say "idle" after a job costs this much, no more.
+constexpr auto kIdleWait = 2s;
 
 std::string start_path(const JobRequest& request) {
   switch (request.kind) {
@@ -63,6 +65,9 @@ class JobFollower {
 
  private:
   bool handle(const ServerEvent& event);  // true when the job ended
+  // The daemon frees its job slot just after job_done and then says "idle":
+  // waiting for that lets the next command (capture after calibrate) start.
+  void wait_until_idle(EventStream& stream);
   void on_prompt(const json& data);
   void answer_prompt();
   void ask_console();
@@ -157,6 +162,15 @@ bool JobFollower::handle(const ServerEvent& event) {
     return true;
   }
   return false;
+}
+
+void JobFollower::wait_until_idle(EventStream& stream) {
+  const auto deadline = std::chrono::steady_clock::now() + kIdleWait;
+  while (std::chrono::steady_clock::now() < deadline && !stream.failure()) {
+    const auto event = stream.next(kTick);
+    if (event && event->type == "state" && string_field(event->data, "state") == "idle")
+      return;
+  }
 }
 
 void JobFollower::on_prompt(const json& data) {
@@ -270,6 +284,7 @@ int JobFollower::cancel_job(EventStream& stream) {
     }
     if (event->type == "job_done" && ours(event->data)) {
       finish(event->data);
+      wait_until_idle(stream);
       return kJobInterrupted;
     }
   }

@@ -145,16 +145,22 @@ std::string format_age(double seconds) {
 
 std::string format_status(const json& status) {
   std::ostringstream out;
-  std::string state = string_field(status, "state");
-  const std::string job = job_text(status);
+  // horizond nests the sequencer's own status under "sequencer".
+  const json& sequencer =
+      member(status, "sequencer").is_object() ? member(status, "sequencer") : status;
+  std::string state = string_field(sequencer, "state");
+  const std::string job = job_text(sequencer);
   if (!job.empty())
     state += " (" + job + ")";
-  row(out, "horizond", string_field(status, "version"));
+  std::string daemon = string_field(status, "version");
+  if (const std::string rig = string_field(status, "rig"); !rig.empty())
+    daemon += (daemon.empty() ? "" : ", ") + ("rig: " + rig);
+  row(out, "horizond", daemon);
   row(out, "state", state);
-  row(out, "lamp", string_field(status, "lamp"));
-  row(out, "step", step_text(status));
-  row(out, "prompt", prompt_text(member(status, "prompt")));
-  row(out, "last job", last_job_text(member(status, "last_job")));
+  row(out, "lamp", string_field(sequencer, "lamp"));
+  row(out, "step", step_text(sequencer));
+  row(out, "prompt", prompt_text(member(sequencer, "prompt")));
+  row(out, "last job", last_job_text(member(sequencer, "last_job")));
   if (status.is_object() && status.contains("calibration")) {
     row(out, "calibration", calibration_text(member(status, "calibration")));
   }

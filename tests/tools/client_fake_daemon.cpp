@@ -113,6 +113,11 @@ std::uint64_t FakeDaemon::publish(const std::string& type, json data) {
   return sequence;
 }
 
+void FakeDaemon::set_status(json value) {
+  std::lock_guard lock(mutex_);
+  status = std::move(value);
+}
+
 void FakeDaemon::drop_streams() {
   std::lock_guard lock(mutex_);
   ++stream_generation_;

@@ -178,6 +178,7 @@ TEST(ClientJob, TheTokenGoesWithEveryRequest) {
 
 TEST(ClientJob, ADroppedStreamIsReopenedAfterTheLastEventSeen) {
   FakeDaemon daemon;
+  daemon.status = {{"sequencer", {{"state", "capturing"}, {"id", daemon.job_id}}}};
   daemon.on_continue = [](FakeDaemon& fake, const httplib::Request&, httplib::Response& reply) {
     fakes::publish_progress(fake, "dark frame", 0.1);
     fake.drop_streams();
@@ -195,6 +196,30 @@ TEST(ClientJob, ADroppedStreamIsReopenedAfterTheLastEventSeen) {
   });
   ASSERT_NE(reopened, lines.end());
   EXPECT_THAT(result.display, HasSubstr("target under lamp N"));
+}
+
+TEST(ClientJob, ADaemonThatRestartedMidJobIsNoticedThroughItsStatus) {
+  FakeDaemon daemon;
+  daemon.on_continue = [](FakeDaemon& fake, const httplib::Request&, httplib::Response& reply) {
+    fakes::publish_progress(fake, "target under lamp N", 0.2);
+    // kill -9 and a restart: the job's events end, its session is interrupted.
+    fake.set_status({{"sequencer",
+                      {{"state", "idle"},
+                       {"id", ""},
+                       {"last_job",
+                        {{"job", "capture"},
+                         {"id", fake.job_id},
+                         {"state", "interrupted"},
+                         {"failure", nullptr}}}}}});
+    fake.drop_streams();
+    reply.set_content("{}", "application/json");
+  };
+  ScriptedConsole console;
+  std::atomic<bool> interrupted{false};
+  const JobRun result = run(daemon, capture(""), true, console, interrupted);
+  EXPECT_EQ(result.status, kJobFailed);
+  EXPECT_THAT(result.errors, HasSubstr("capture " + daemon.job_id + " was interrupted"));
+  EXPECT_THAT(result.errors, HasSubstr("horizon resume " + daemon.job_id));
 }
 
 TEST(ClientJob, AStatusThatNamesTheLastEventStartsTheStreamThere) {

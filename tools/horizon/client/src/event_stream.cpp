@@ -65,6 +65,11 @@ std::optional<std::string> EventStream::failure() const {
   return failure_;
 }
 
+std::uint64_t EventStream::reconnects() const {
+  std::lock_guard lock(mutex_);
+  return reconnects_;
+}
+
 void EventStream::fail(std::string why) {
   std::lock_guard lock(mutex_);
   if (!failure_)
@@ -118,6 +123,8 @@ EventStream::Outcome EventStream::follow_once() {
     status = response.status;
     if (status == 200) {
       std::lock_guard lock(mutex_);
+      if (connected_)
+        ++reconnects_;
       connected_ = true;
       changed_.notify_all();
     }

@@ -8,6 +8,7 @@
 
 #include "horizon/client/event_stream.hpp"
 #include "horizon/client/job.hpp"
+#include "job_report.hpp"
 #include "json_fields.hpp"
 
 namespace horizon::client {
@@ -72,7 +73,7 @@ class JobFollower {
   void answer_prompt();
   void ask_console();
   int finish(const json& data);
-  void report_complete();
+  std::optional<int> check_job_after_reconnect();
   int cancel_job(EventStream& stream);
   bool ours(const json& data) const { return string_field(data, "id") == job_id_; }
 
@@ -88,6 +89,7 @@ class JobFollower {
   std::string job_id_;
   std::optional<PendingPrompt> prompt_;
   bool console_closed_ = false;
+  std::uint64_t reconnects_seen_ = 0;
   int result_ = kJobFailed;
 };
 
@@ -119,6 +121,11 @@ int JobFollower::run() {
       if (handle(*event))
         return result_;
       continue;
+    }
+    if (stream.reconnects() != reconnects_seen_) {
+      reconnects_seen_ = stream.reconnects();
+      if (const auto ended = check_job_after_reconnect())
+        return *ended;
     }
     if (const auto why = stream.failure()) {
       display_.line("");
@@ -212,53 +219,31 @@ void JobFollower::ask_console() {
 }
 
 int JobFollower::finish(const json& data) {
-  const std::string state = string_field(data, "state");
   display_.line("");
-  if (state == "complete") {
-    report_complete();
-    return kJobComplete;
-  }
-  const json failure = data.is_object() && data.contains("failure") ? data["failure"] : json();
-  std::string why = string_field(failure, "message");
-  const std::string code = string_field(failure, "code");
-  if (!code.empty())
-    why += (why.empty() ? "" : " ") + std::string("(") + code + ")";
-  if (state == "interrupted") {
-    errors_ << "horizon: " << kind_ << " " << job_id_ << " was interrupted"
-            << (why.empty() ? "" : ": " + why) << "; finish it with `horizon resume " << job_id_
-            << "`\n";
-  } else {
-    errors_ << "horizon: " << kind_ << " " << job_id_ << " " << (state.empty() ? "failed" : state)
-            << (why.empty() ? "" : ": " + why) << "\n";
-  }
-  return kJobFailed;
+  const JobEnd end{request_.kind, job_id_, string_field(data, "state"),
+                   data.is_object() && data.contains("failure") ? data["failure"] : json()};
+  return report_job_end(daemon_, end, out_, errors_);
 }
 
-void JobFollower::report_complete() {
-  const std::string& url = daemon_.endpoint().url;
-  if (request_.kind == JobKind::Calibration) {
-    out_ << "calibration " << job_id_ << " complete: new captures use it\n"
-         << "  " << url << "/calibrations/" << job_id_ << "\n";
-    return;
-  }
-  // The folder is worth printing when the daemon says where it is (same machine).
-  std::string folder;
-  try {
-    const json session = daemon_.get("/sessions/" + job_id_);
-    for (const char* key : {"folder", "path", "dir"}) {
-      if (folder.empty())
-        folder = string_field(session, key);
-    }
-  } catch (const ClientError&) {
-  }
-  out_ << "session " << job_id_ << " complete\n";
-  if (!folder.empty()) {
-    out_ << "  session: " << folder << "\n"
-         << "  maps:    " << folder << "/maps\n"
-         << "  preview: " << folder << "/maps/preview.png\n";
-  }
-  out_ << "  maps.json: " << url << "/sessions/" << job_id_ << "/maps/maps.json\n"
-       << "  preview:   " << url << "/sessions/" << job_id_ << "/preview.png\n";
+// After the stream was reopened: the daemon may have restarted (its events
+// numbered afresh, the job gone) or the job_done may have fallen out of its
+// history. /status says whether the job still runs or how it ended.
+std::optional<int> JobFollower::check_job_after_reconnect() {
+  const json status = daemon_.get("/status");
+  const json& sequencer =
+      status.is_object() && status.contains("sequencer") ? status["sequencer"] : status;
+  if (ours(sequencer))
+    return std::nullopt;
+  const json last =
+      sequencer.is_object() && sequencer.contains("last_job") ? sequencer["last_job"] : json();
+  if (ours(last))
+    return finish(last);
+  display_.line("");
+  errors_ << "horizon: horizond no longer runs " << kind_ << " " << job_id_
+          << " (was it restarted?): see `horizon sessions`; an interrupted session is finished "
+             "with `horizon resume "
+          << job_id_ << "`\n";
+  return kJobFailed;
 }
 
 int JobFollower::cancel_job(EventStream& stream) {
@@ -293,30 +278,6 @@ int JobFollower::cancel_job(EventStream& stream) {
 }
 
 }  // namespace
-
-const char* job_kind_name(JobKind kind) {
-  switch (kind) {
-    case JobKind::Calibration:
-      return "calibration";
-    case JobKind::Capture:
-      return "capture";
-    case JobKind::Resume:
-      return "resume";
-  }
-  return "job";
-}
-
-void PlainDisplay::progress(const std::string& step, double fraction) {
-  if (step == last_step_)
-    return;
-  last_step_ = step;
-  out_ << "  " << step << " (" << std::lround(std::clamp(fraction, 0.0, 1.0) * 100.0) << "%)\n";
-}
-
-void PlainDisplay::line(const std::string& text) {
-  if (!text.empty())
-    out_ << text << "\n";
-}
 
 int run_job(DaemonClient& daemon, const JobRequest& request, const JobOptions& options,
             JobDisplay& display, OperatorConsole& console, std::ostream& out, std::ostream& errors,

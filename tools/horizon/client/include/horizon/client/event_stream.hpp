@@ -64,6 +64,9 @@ class EventStream {
   std::optional<ServerEvent> next(std::chrono::milliseconds timeout);
   // Why the stream ended for good (refused, or the daemon gone); nullopt while it runs.
   std::optional<std::string> failure() const;
+  // How often the stream was reopened after its first connection: events
+  // may have been lost in between if the daemon restarted.
+  std::uint64_t reconnects() const;
   void stop();
 
  private:
@@ -79,6 +82,7 @@ class EventStream {
   std::deque<ServerEvent> queue_;
   std::optional<std::uint64_t> last_id_;
   bool connected_ = false;
+  std::uint64_t reconnects_ = 0;
   bool stopping_ = false;
   std::optional<std::string> failure_;
   httplib::Client* current_http_ = nullptr;  // the request in flight, for stop()

@@ -17,9 +17,17 @@ expect_failure() {
 #expect_failure WHAT EXPECTED_TEXT local output if output = $(bash
                                                                 "$checker"
                                                                 "$work/tree" 2 > &1);
-  then echo "FAIL: the checker passed although $1" exit 1 fi if !grep - qF "$2" < < < "$output";
-  then echo "FAIL: $1, but the checker did not say '$2'; it said:" echo "$output" exit 1 fi echo
-      "ok: $1 -> $2"
+                                                                then echo
+                                                                        "FAIL: the checker passed "
+                                                                        "although "
+                                                                        "$1" exit 1 fi if !grep -
+                                                                        qF "$2" < < <
+                                                                    "$output";
+                                                                then echo
+                                                                    "FAIL: $1, but the checker did "
+                                                                    "not say '$2'; it said:" echo
+                                                                    "$output" exit 1 fi echo
+                                                                    "ok: $1 -> $2"
 }
 
 fresh_copy bash

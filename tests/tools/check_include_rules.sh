@@ -7,9 +7,11 @@ set - euo pipefail root = ${1 : ? usage : check_include_rules.sh SOURCE_DIR} sta
 
     forbid() {
 #forbid DIR PATTERN WHY local hits hits =
-      $(grep - rnE
-            "#include\s*[<\"]$2"
-            "$root/$1" --include = '*.cpp' --include = '*.hpp' || true) if[-n "$hits"];
+  $(grep - rnE
+        "#include\s*[<\"]$2"
+        "$root/$1" --include = '*.cpp' --include = '*.hpp' || true)
+  if
+    [-n "$hits"];
   then echo "$1 must not include $2 ($3):" echo "$hits" status = 1 fi
 }
 

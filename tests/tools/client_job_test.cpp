@@ -222,6 +222,38 @@ TEST(ClientJob, ADaemonThatRestartedMidJobIsNoticedThroughItsStatus) {
   EXPECT_THAT(result.errors, HasSubstr("horizon resume " + daemon.job_id));
 }
 
+TEST(ClientJob, ADaemonThatStopsMidJobIsReportedWithHowToResume) {
+  auto daemon = std::make_unique<FakeDaemon>();
+  const std::string job_id = daemon->job_id;
+  std::atomic<bool> stop_daemon{false};
+  daemon->on_continue = [&](FakeDaemon& fake, const httplib::Request&, httplib::Response& reply) {
+    fakes::publish_progress(fake, "target under lamp N", 0.2);
+    stop_daemon = true;
+    reply.set_content("{}", "application/json");
+  };
+  // The daemon goes away (SIGTERM, a crash) once the capture is under way.
+  std::thread stopper([&] {
+    while (!stop_daemon)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    daemon.reset();
+  });
+  ScriptedConsole console;
+  std::atomic<bool> interrupted{false};
+  DaemonClient client(Endpoint{daemon->url(), ""});
+  std::ostringstream out, errors, shown;
+  PlainDisplay display(shown);
+  JobOptions options;
+  options.assume_yes = true;
+  options.reconnect_for = std::chrono::milliseconds(500);
+  const int status =
+      run_job(client, capture(""), options, display, console, out, errors, interrupted);
+  stopper.join();
+  EXPECT_EQ(status, kJobFailed);
+  EXPECT_THAT(errors.str(), HasSubstr("stopped while the job ran"));
+  EXPECT_THAT(errors.str(), HasSubstr("`horizon resume " + job_id + "`"));
+}
+
 TEST(ClientJob, AStatusThatNamesTheLastEventStartsTheStreamThere) {
   FakeDaemon daemon;
   daemon.publish("warning", {{"message", "an old warning the client must not show"}});

@@ -1,5 +1,6 @@
 #include "horizon/client/event_stream.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "http.hpp"
@@ -10,16 +11,18 @@ namespace {
 // The daemon sends a keep-alive comment every 10 s; three missed in a row
 // mean the connection is dead, and the stream reconnects.
 constexpr int kStreamReadTimeoutS = 35;
-// A dropped stream is asked for again this often, this many times in a row,
-// before the command gives up on the daemon (about 5 s: a restart of horizond
-// by systemd takes longer, and the job did not survive it anyway).
+// A dropped stream is asked for again this often (a restart of horizond by
+// systemd takes longer than the default give-up time, and the job did not
+// survive it anyway).
 constexpr auto kReconnectPause = std::chrono::milliseconds(250);
-constexpr int kMaxReconnects = 20;
 
 }  // namespace
 
-EventStream::EventStream(Endpoint endpoint, std::optional<std::uint64_t> after)
-    : endpoint_(std::move(endpoint)), last_id_(after) {
+EventStream::EventStream(Endpoint endpoint, std::optional<std::uint64_t> after,
+                         std::chrono::milliseconds give_up_after)
+    : endpoint_(std::move(endpoint)),
+      max_reconnects_(std::max(1, static_cast<int>(give_up_after / kReconnectPause))),
+      last_id_(after) {
   thread_ = std::thread([this] { run(); });
 }
 
@@ -90,10 +93,12 @@ void EventStream::run() {
     if (outcome == Outcome::Stop || stopping_ || failure_)
       return;
     attempts_without_stream = outcome == Outcome::StreamEnded ? 0 : attempts_without_stream + 1;
-    if (attempts_without_stream >= kMaxReconnects) {
+    if (attempts_without_stream >= max_reconnects_) {
       lock.unlock();
-      fail("lost the event stream of horizond at " + endpoint_.url +
-           "; the job may still be running: see `horizon status`");
+      fail(refused_ ? "horizond at " + endpoint_.url +
+                          " stopped while the job ran (nothing answers there)"
+                    : "lost the event stream of horizond at " + endpoint_.url +
+                          "; the job may still be running: see `horizon status`");
       return;
     }
     changed_.wait_for(lock, kReconnectPause, [this] { return stopping_; });
@@ -175,6 +180,11 @@ EventStream::Outcome EventStream::follow_once() {
     return Outcome::Stop;
   }
   // The stream ended or broke: ask again from the last id.
+  {
+    std::lock_guard lock(mutex_);
+    refused_ = !result && (result.error() == httplib::Error::Connection ||
+                           result.error() == httplib::Error::ConnectionTimeout);
+  }
   return status == 200 ? Outcome::StreamEnded : Outcome::NoStream;
 }
 

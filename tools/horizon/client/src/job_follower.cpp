@@ -101,7 +101,7 @@ int JobFollower::run() {
   std::optional<std::uint64_t> after;
   if (const auto last = number_field(status, "last_event"))
     after = static_cast<std::uint64_t>(*last);
-  EventStream stream(daemon_.endpoint(), after);
+  EventStream stream(daemon_.endpoint(), after, options_.reconnect_for);
   if (!stream.wait_connected(options_.stream_timeout)) {
     errors_ << "horizon: " << stream.failure().value_or("no event stream") << "\n";
     return kJobFailed;
@@ -129,7 +129,12 @@ int JobFollower::run() {
     }
     if (const auto why = stream.failure()) {
       display_.line("");
-      errors_ << "horizon: " << *why << "\n";
+      errors_ << "horizon: " << *why;
+      // A session survives its daemon (the store marks it interrupted on start-up).
+      if (request_.kind != JobKind::Calibration)
+        errors_ << "; once horizond runs again, `horizon resume " << job_id_
+                << "` captures what is missing";
+      errors_ << "\n";
       return kJobFailed;
     }
     if (asking)

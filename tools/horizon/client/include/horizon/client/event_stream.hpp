@@ -51,7 +51,10 @@ class SseParser {
 // from the last id it saw, so no event is lost or repeated.
 class EventStream {
  public:
-  EventStream(Endpoint endpoint, std::optional<std::uint64_t> after);
+  // After a dropped stream, it is asked for again for `give_up_after` before
+  // the daemon counts as gone.
+  EventStream(Endpoint endpoint, std::optional<std::uint64_t> after,
+              std::chrono::milliseconds give_up_after = std::chrono::seconds(5));
   ~EventStream();  // stops and joins
   EventStream(const EventStream&) = delete;
   EventStream& operator=(const EventStream&) = delete;
@@ -77,12 +80,14 @@ class EventStream {
   void fail(std::string why);
 
   Endpoint endpoint_;
+  int max_reconnects_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<ServerEvent> queue_;
   std::optional<std::uint64_t> last_id_;
   bool connected_ = false;
   std::uint64_t reconnects_ = 0;
+  bool refused_ = false;  // the last attempt found nobody listening
   bool stopping_ = false;
   std::optional<std::string> failure_;
   httplib::Client* current_http_ = nullptr;  // the request in flight, for stop()

@@ -63,6 +63,8 @@ class OperatorConsole {
 struct JobOptions {
   bool assume_yes = false;  // --yes: answer every prompt at once
   std::chrono::milliseconds stream_timeout{std::chrono::seconds(10)};
+  // How long a dropped event stream is asked for again before the daemon counts as gone.
+  std::chrono::milliseconds reconnect_for{std::chrono::seconds(5)};
   // After Ctrl-C: how long to wait for the daemon to report the cancelled job.
   std::chrono::milliseconds cancel_wait{std::chrono::seconds(10)};
 };

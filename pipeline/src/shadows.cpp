@@ -10,109 +10,20 @@
 
 #include "horizon/pipeline/geometry.hpp"
 #include "regions.hpp"
+#include "shadow_first_pass.hpp"
+#include "threshold_parts.hpp"
 #include "uniform_histogram.hpp"
 
 namespace horizon::pipeline {
 namespace {
 
 constexpr std::uint8_t kOn = 255;
-constexpr int kMedianBins = 4096;
 
-// Runs body(rows, sums) on OpenCV's workers, each range with its own sums,
-// merged into `total` as the ranges finish (histograms per worker instead of
-// one calcHist pass over the whole image each).
-template <typename Sums, typename Body>
-void parallel_rows(int rows, Sums& total, Body&& body) {
-  std::mutex merging;
-  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
-    Sums sums = total.empty_like();
-    body(range, sums);
-    const std::lock_guard<std::mutex> lock(merging);
-    total.merge(sums);
-  });
-}
-
-// What the first pass counts besides the per-pixel results.
-struct FirstPassSums {
-  explicit FirstPassSums(double ratio_range) : range(ratio_range), ratios(kMedianBins, range) {}
-  FirstPassSums empty_like() const { return FirstPassSums(range); }
-  void merge(const FirstPassSums& other) {
-    known += other.known;
-    no_normal += other.no_normal;
-    ratios.merge(other.ratios);
-  }
-  double range;
-  std::int64_t known = 0;      // pixels with a ratio
-  std::int64_t no_normal = 0;  // valid pixels without a normal
-  detail::UniformHistogram ratios;
-};
-
-// What the passes after the first need besides the outputs. n . l is not
-// kept per pixel (a full-size float image, fresh memory for every lamp): the
-// later passes need it only at the few dark or grazing pixels and compute it
-// again there, the same way, so it is the same value.
-struct Work {
-  cv::Mat has_ratio;  // CV_8UC1: 255 where the ratio is meaningful
-  const cv::Mat* world_mm = nullptr;
-  const NormalMaps* maps = nullptr;
-  cv::Vec3d lamp_mm;
-
-  float cosine(int row, int col) const {
-    const cv::Vec2f& world = world_mm->ptr<cv::Vec2f>(row)[col];
-    const LampRay ray = lamp_ray(lamp_mm, world[0], world[1]);
-    return maps->normals.ptr<cv::Vec3f>(row)[col].dot(ray.direction);
-  }
-};
-
-// Fills ratio, attached, valid and the mask of pixels whose ratio is
-// meaningful in one pass, every pixel written (no zeroing pass first), and
-// counts the ratios' histogram for their median.
-void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
-                         const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
-                         const ShadowParams& params, LampShadows& out, Work& work,
-                         FirstPassSums& sums) {
-  const cv::Size size = image.value.size();
-  const auto range = static_cast<float>(params.ratio_range);
-  parallel_rows(size.height, sums, [&](const cv::Range& rows, FirstPassSums& part) {
-    for (int row = rows.start; row < rows.end; ++row) {
-      const float* value = image.value.ptr<float>(row);
-      const cv::Vec2f* world = world_mm.ptr<cv::Vec2f>(row);
-      const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
-      const cv::Vec3f* normal = maps.normals.ptr<cv::Vec3f>(row);
-      const float* albedo = maps.albedo.ptr<float>(row);
-      const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
-      float* ratio = out.ratio.ptr<float>(row);
-      std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
-      std::uint8_t* valid = out.valid.ptr<std::uint8_t>(row);
-      std::uint8_t* known = work.has_ratio.ptr<std::uint8_t>(row);
-      for (int col = 0; col < size.width; ++col) {
-        ratio[col] = 0.0F;
-        attached[col] = 0;
-        known[col] = 0;
-        // Pixels without a normal are classified by grey level (bitwise, as
-        // the masks were combined before).
-        const auto no_normal = static_cast<std::uint8_t>(image_ok[col] & ~normal_ok[col]);
-        valid[col] = no_normal;
-        part.no_normal += no_normal ? 1 : 0;
-        if (!image_ok[col] || !normal_ok[col])
-          continue;
-        const LampRay ray = lamp_ray(lamp_mm, world[col][0], world[col][1]);
-        const float cosine = normal[col].dot(ray.direction);
-        if (cosine <= params.attached_max_cosine) {
-          attached[col] = kOn;
-          valid[col] = kOn;
-          continue;
-        }
-        const float predicted = albedo[col] * cosine;
-        ratio[col] = std::min(value[col] / predicted, range);
-        known[col] = kOn;
-        valid[col] = kOn;
-        ++part.known;
-        part.ratios.add(ratio[col]);
-      }
-    }
-  });
-}
+using detail::FirstPassSums;
+using detail::kMedianBins;
+using detail::parallel_rows;
+using detail::predict_and_compare;
+using detail::Work;
 
 // The median of a histogram's values over [0, top) (bin centres, to
 // 1/bins of `top`); -1 when fewer than `at_least` values fell in it.
@@ -129,20 +40,54 @@ double histogram_median(const detail::UniformHistogram& hist, double top, double
   return top;
 }
 
+// The ambient's histogram and the ratio threshold's (over [0, ratio_top)).
 struct AmbientSums {
-  explicit AmbientSums(double lit_level) : top(lit_level), values(kMedianBins, top) {}
-  AmbientSums empty_like() const { return AmbientSums(top); }
-  void merge(const AmbientSums& other) { values.merge(other.values); }
+  AmbientSums(double lit_level, int ratio_bins, double ratio_top)
+      : top(lit_level),
+        ratios_top(ratio_top),
+        values(kMedianBins, top),
+        ratios(ratio_bins, ratio_top) {}
+  AmbientSums empty_like() const { return {top, ratios.bins(), ratios_top}; }
+  void merge(const AmbientSums& other) {
+    values.merge(other.values);
+    ratios.merge(other.ratios);
+  }
   double top;
+  double ratios_top;
   detail::UniformHistogram values;
+  detail::UniformHistogram ratios;
 };
+
+// The top of the ratio threshold's histogram (histogram_threshold's
+// percentile), from the first pass's counts; 0 when there is none.
+double ratio_histogram_top(const Work& work, const FirstPassSums& first,
+                           const ShadowThresholdParams& params, const cv::Mat& ratio) {
+  const double fine_top = detail::fine_top(first.stats);
+  if (first.stats.total == 0 || fine_top <= 0.0)
+    return 0.0;
+  if (fine_top == FirstPassSums::guessed_fine_top(first.range))
+    return detail::value_at_percentile(first.fine, first.stats, params.range_percentile);
+  // The largest ratio is below the clamp: its histogram in a pass of its own.
+  detail::UniformHistogram fine(detail::kFineBins, fine_top);
+  for (int row = 0; row < ratio.rows; ++row) {
+    const float* r = ratio.ptr<float>(row);
+    const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+    for (int col = 0; col < ratio.cols; ++col) {
+      if (ok[col])
+        fine.add(r[col]);
+    }
+  }
+  return detail::value_at_percentile(fine, first.stats, params.range_percentile);
+}
 
 // The lit level (the median ratio: 1 when the normals fit) and the light that
 // reaches shadows (stray light and interreflection, in units of the albedo:
 // the median of ratio x n.l over pixels clearly in shadow while facing the
-// lamp). Without enough such pixels the ambient is unknown (negative).
-void measure_levels(const Work& work, const FirstPassSums& first, const ShadowParams& params,
-                    LampShadows& out) {
+// lamp). Without enough such pixels the ambient is unknown (negative). The
+// same pass counts the ratio threshold's histogram, returned.
+detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& first,
+                                        const ShadowParams& params, double ratio_top,
+                                        LampShadows& out) {
   const double known = static_cast<double>(first.known);
   const double lit = histogram_median(first.ratios, params.ratio_range, 1.0);
   out.lit_level = lit > 0.0 ? lit : 1.0;
@@ -150,13 +95,18 @@ void measure_levels(const Work& work, const FirstPassSums& first, const ShadowPa
   // with a scalar.
   const auto min_cosine = static_cast<float>(params.ambient_min_cosine);
   const auto dark = static_cast<float>(0.5 * out.lit_level);
-  AmbientSums sums(out.lit_level);
+  AmbientSums sums(out.lit_level, params.ratio_histogram.bins, ratio_top);
+  const bool count_ratios = ratio_top > 0.0;
   parallel_rows(out.ratio.rows, sums, [&](const cv::Range& rows, AmbientSums& part) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
       const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
       for (int col = 0; col < out.ratio.cols; ++col) {
-        if (!ok[col] || !(r[col] < dark))
+        if (!ok[col])
+          continue;
+        if (count_ratios)
+          part.ratios.add(r[col]);
+        if (!(r[col] < dark))
           continue;
         const float c = work.cosine(row, col);
         if (c >= min_cosine)
@@ -166,16 +116,21 @@ void measure_levels(const Work& work, const FirstPassSums& first, const ShadowPa
   });
   out.ambient = histogram_median(sums.values, out.lit_level,
                                  std::max(1.0, params.min_shadow_fraction * known));
+  return sums.ratios;
 }
 
 // The paper's histogram minimisation on the ratio when it finds a clear,
 // plausible valley. Otherwise halfway between the lit level and the shadow
 // level of a pixel that sees the lamp at the bench's typical n . l of
 // cos 45 degrees, or `fallback_ratio` of the lit level when the ambient is
-// unknown.
-void choose_ratio_threshold(const cv::Mat& has_ratio, const ShadowParams& params,
-                            LampShadows& out) {
-  out.ratio_histogram = histogram_threshold(out.ratio, has_ratio, params.ratio_histogram);
+// unknown. The histogram is histogram_threshold's, counted in the passes
+// above (the same threshold as histogram_threshold(ratio, has_ratio)).
+void choose_ratio_threshold(const FirstPassSums& first, const detail::UniformHistogram& ratios,
+                            double ratio_top, const ShadowParams& params, LampShadows& out) {
+  out.ratio_histogram =
+      ratio_top > 0.0
+          ? detail::threshold_from_histogram(ratios, ratio_top, first.stats, params.ratio_histogram)
+          : ShadowThreshold{};
   const ShadowThreshold& t = out.ratio_histogram;
   out.ratio_from_histogram =
       t.from_histogram && t.value >= params.min_ratio && t.value <= params.max_ratio;
@@ -267,8 +222,10 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
   work.lamp_mm = lamp_mm;
   FirstPassSums first(params.ratio_range);
   predict_and_compare(image, maps, lamp_mm, world_mm, params, out, work, first);
-  measure_levels(work, first, params, out);
-  choose_ratio_threshold(work.has_ratio, params, out);
+  first.finish();
+  const double ratio_top = ratio_histogram_top(work, first, params.ratio_histogram, out.ratio);
+  const detail::UniformHistogram ratios = measure_levels(work, first, params, ratio_top, out);
+  choose_ratio_threshold(first, ratios, ratio_top, params, out);
 
   // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
   // anyway) the paper's grey-level threshold decides.

@@ -50,6 +50,8 @@ horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemo
 # The sd_notify test runs the real horizond.
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
+# The `horizon` client commands against a fake horizond on loopback (horizon/client/).
+horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
 # `horizon hw-check`'s capture sequence and verdicts on the sim bench (horizon/tools/hw_check.hpp).

@@ -46,6 +46,9 @@ TEST_F(SequencerTest, ACaptureMakesTheSameMapsAsTheOfflinePipeline) {
   EXPECT_TRUE(fs::exists(maps / "maps.json"));
   EXPECT_TRUE(fs::exists(maps / "preview.png"));
   EXPECT_FALSE(fs::exists(maps.parent_path() / ".maps-staging"));
+  // maps.json names the finished session.json, not the one still `capturing`.
+  EXPECT_EQ(read_json(maps / "maps.json").at("session").at("sha256"),
+            pipeline::sha256_file(store_->session_folder(id) / "session.json"));
 
   // Dark first, then each lamp once in standard order, one at a time.
   std::vector<int> expected;

@@ -132,8 +132,8 @@ void process_session(JobContext& job, CapturedSet captured) {
     result = pipeline::run_pipeline(session, params, [&](std::string_view stage, double fraction) {
       job.pipeline_progress(std::string(stage), fraction);
     });
-    // The session.json the pipeline read; completing the session below only
-    // changes its state.
+    // The hash of the session.json the pipeline read, until the session is
+    // complete (below).
     const std::string sha256 =
         pipeline::sha256_file(session.folder / pipeline::kSessionManifestFile);
     maps = pipeline::to_maps(result, session, params, sha256);
@@ -160,6 +160,10 @@ void process_session(JobContext& job, CapturedSet captured) {
                      "the relit preview of session " + job.id() + " failed: " + error.what());
   }
   job.store().complete_session(job.id());
+  // Completing rewrote session.json (its state); maps.json names the final
+  // file, as `horizon process` on the finished folder would.
+  maps.session_sha256 = pipeline::sha256_file(session.folder / pipeline::kSessionManifestFile);
+  pipeline::write_maps_manifest(job.store().maps_folder(job.id()), maps);
 }
 
 }  // namespace horizon::daemon

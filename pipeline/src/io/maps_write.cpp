@@ -88,4 +88,15 @@ void write_maps(const fs::path& folder, const Maps& maps) {
   write_file_atomically(folder / kMapsManifestFile, text);
 }
 
+void write_maps_manifest(const fs::path& folder, const Maps& maps) {
+  std::vector<FormatProblem> problems;
+  const std::string text =
+      io_detail::manifest_text(io_detail::maps_to_json(maps), kMapsManifestFile, problems);
+  if (!text.empty())
+    io_detail::maps_from_text(text, problems);
+  if (!problems.empty())
+    throw FormatError(problems);
+  write_file_atomically(folder / kMapsManifestFile, text);
+}
+
 }  // namespace horizon::pipeline

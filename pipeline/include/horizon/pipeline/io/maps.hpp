@@ -50,6 +50,10 @@ struct Maps {
 // are refused (FormatError).
 void write_maps(const std::filesystem::path& folder, const Maps& maps);
 
+// Rewrites only maps.json of a folder write_maps wrote, e.g. with the hash of
+// a session.json that changed state since (the images are not touched).
+void write_maps_manifest(const std::filesystem::path& folder, const Maps& maps);
+
 // Reads and verifies a maps folder; throws FormatError listing every problem.
 Maps read_maps(const std::filesystem::path& folder);
 

@@ -61,6 +61,9 @@ class HttpServerTest : public ::testing::Test {
     server_->get("/sessions/([^/]+)", [](const ApiRequest& request) {
       return ApiReply::json({{"id", request.captures.at(0)}});
     });
+    server_->del("/sessions/([^/]+)", [](const ApiRequest& request) {
+      return ApiReply::json({{"deleted", request.captures.at(0)}});
+    });
     server_->get("/fails", [](const ApiRequest&) -> ApiReply {
       throw std::runtime_error("the disk caught fire");
     });
@@ -195,6 +198,28 @@ TEST_F(HttpServerTest, APostWithoutContentLengthIsRefusedAtOnce) {
   EXPECT_NE(reply.find("HTTP/1.1 411"), std::string::npos) << reply;
   EXPECT_NE(reply.find("length_required"), std::string::npos);
   EXPECT_LT(std::chrono::steady_clock::now() - start_time, 3s) << "no worker waits for the body";
+}
+
+// curl -X DELETE and httplib's client send no Content-Length: the route still
+// answers at once, with its captures, and still needs the token.
+TEST_F(HttpServerTest, ADeleteWithoutContentLengthIsRoutedAtOnce) {
+  HttpSettings settings;
+  settings.token = "s3cret-token";
+  start(settings);
+  const auto start_time = std::chrono::steady_clock::now();
+  const std::string refused =
+      raw_exchange(server_->port(), "DELETE /sessions/s-1 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_NE(refused.find("HTTP/1.1 401"), std::string::npos) << refused;
+  const std::string deleted = raw_exchange(server_->port(),
+                                           "DELETE /sessions/s-1 HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                           "Authorization: Bearer s3cret-token\r\n\r\n");
+  EXPECT_NE(deleted.find("HTTP/1.1 200"), std::string::npos) << deleted;
+  EXPECT_NE(deleted.find(R"("deleted":"s-1")"), std::string::npos) << deleted;
+  const std::string unknown = raw_exchange(server_->port(),
+                                           "DELETE /nothing/here HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                           "Authorization: Bearer s3cret-token\r\n\r\n");
+  EXPECT_NE(unknown.find("HTTP/1.1 404"), std::string::npos) << unknown;
+  EXPECT_LT(std::chrono::steady_clock::now() - start_time, 3s) << "no worker waits for a body";
 }
 
 TEST_F(HttpServerTest, ChunkedUploadsAreRefused) {

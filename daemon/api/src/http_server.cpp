@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <regex>
 #include <set>
 #include <thread>
 
@@ -142,8 +143,9 @@ struct HttpServer::Impl {
                        std::to_string(settings.max_body_bytes) + " are accepted");
         return true;
       }
-    } else if (is_mutating(req.method)) {
-      // Without a length httplib would read until the client closes.
+    } else if (is_mutating(req.method) && req.method != "DELETE") {
+      // Without a length httplib would read until the client closes. A DELETE
+      // carries no body (curl -X DELETE sends no length): dispatch_delete.
       send_error(res, 411, "length_required", "a " + req.method + " needs a Content-Length header");
       return true;
     }
@@ -161,16 +163,39 @@ struct HttpServer::Impl {
     return false;
   }
 
+  // A DELETE without Content-Length, routed here before httplib would wait
+  // for a body until the client closes.
+  void dispatch_delete(const httplib::Request& req, httplib::Response& res) const {
+    for (const auto& [pattern, handler] : deletes) {
+      std::smatch match;
+      if (!std::regex_match(req.path, match, pattern)) {
+        continue;
+      }
+      ApiRequest api = to_api(req);
+      api.captures.clear();
+      for (std::size_t i = 1; i < match.size(); ++i) {
+        api.captures.push_back(match[i].str());
+      }
+      respond(handler, api, res);
+      return;
+    }
+    send_error(res, 404, "no_such_route", "no route " + req.method + " " + req.path);
+  }
+
+  static void respond(const RouteHandler& handler, const ApiRequest& api, httplib::Response& res) {
+    try {
+      apply(handler(api), res);
+    } catch (const ApiError& error) {
+      send_error(res, error.status(), error.code(), error.what());
+    } catch (const std::exception& error) {
+      spdlog::error("{} {}: {}", api.method, api.path, error.what());
+      send_error(res, 500, "internal_error", error.what());
+    }
+  }
+
   httplib::Server::Handler route(RouteHandler handler) const {
     return [handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {
-      try {
-        apply(handler(to_api(req)), res);
-      } catch (const ApiError& error) {
-        send_error(res, error.status(), error.code(), error.what());
-      } catch (const std::exception& error) {
-        spdlog::error("{} {}: {}", req.method, req.path, error.what());
-        send_error(res, 500, "internal_error", error.what());
-      }
+      respond(handler, to_api(req), res);
     };
   }
 
@@ -211,6 +236,7 @@ struct HttpServer::Impl {
 
   HttpSettings settings;
   std::set<std::string> hosts;
+  std::vector<std::pair<std::regex, RouteHandler>> deletes;  // also given to httplib
   httplib::Server server;
   std::thread thread;
   std::stop_source stopping;
@@ -243,8 +269,14 @@ HttpServer::HttpServer(HttpSettings settings) : impl_(std::make_unique<Impl>(std
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
   server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    return impl_->refuse(req, res) ? httplib::Server::HandlerResponse::Handled
-                                   : httplib::Server::HandlerResponse::Unhandled;
+    if (impl_->refuse(req, res)) {
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (req.method == "DELETE" && !req.has_header("Content-Length")) {
+      impl_->dispatch_delete(req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
   });
   server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) {
@@ -272,6 +304,7 @@ void HttpServer::post(const std::string& pattern, RouteHandler handler) {
 }
 
 void HttpServer::del(const std::string& pattern, RouteHandler handler) {
+  impl_->deletes.emplace_back(std::regex(pattern), handler);
   impl_->server.Delete(pattern, impl_->route(std::move(handler)));
 }
 

@@ -46,6 +46,16 @@ horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 # are tests/daemon/store_*.cpp.
 horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
                    horizon_daemon_store PkgConfig::HTTPLIB)
+# horizond as a process through its HTTP API on the sim bench (issue 7): the
+# tests start the built horizond and horizon, so they are built first.
+if(TARGET horizond AND TARGET horizon)
+  horizon_test_suite(horizon_integration_tests integration LABEL integration horizon_pipeline
+                     PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_imgcodecs)
+  target_compile_definitions(horizon_integration_tests PRIVATE
+    HORIZON_HORIZOND_BINARY="$<TARGET_FILE:horizond>"
+    HORIZON_HORIZON_BINARY="$<TARGET_FILE:horizon>")
+  add_dependencies(horizon_integration_tests horizond horizon)
+endif()
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
 # `horizon hw-check`'s capture sequence and verdicts on the sim bench (horizon/tools/hw_check.hpp).

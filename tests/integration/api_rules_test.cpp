@@ -1,0 +1,124 @@
+// The request rules of docs/api.md on the real process: the bearer token of
+// api.token_file, the Host check against DNS rebinding, the body limit and
+// id validation. Everything stays on loopback.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "bench_daemon.hpp"
+#include "bench_jobs.hpp"
+
+namespace horizon::integration {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr const char* kToken = "integration-test-token-5f1c9a";
+
+class ApiRules : public ::testing::Test {
+ protected:
+  static RigOptions with_token(const fs::path& token_file) {
+    RigOptions options;
+    options.token_file = token_file.string();
+    return options;
+  }
+
+  ApiRules() : bench_(with_token(token_dir_.path() / "token")) {}
+
+  void SetUp() override {
+    std::ofstream(token_dir_.path() / "token") << kToken << "\n";
+    HORIZON_IT_TRY(bench_.start());
+  }
+
+  std::string host() const { return "127.0.0.1:" + std::to_string(bench_.rig().port); }
+
+  TempDir token_dir_{"horizon-it-token"};
+  BenchDaemon bench_;
+};
+
+TEST_F(ApiRules, MutatingRoutesNeedTheTokenOfTheTokenFile) {
+  const Reply without = bench_.api().post("/calibrations", {{"name", "no-token"}});
+  EXPECT_EQ(without.status, 401) << without.body;
+  EXPECT_EQ(without.code(), "unauthorized") << without.body;
+  EXPECT_EQ(without.headers.count("WWW-Authenticate")
+                ? without.headers.find("WWW-Authenticate")->second.rfind("Bearer", 0)
+                : 1u,
+            0u)
+      << "401 without WWW-Authenticate: Bearer";
+
+  const ApiClient wrong(bench_.rig().port, "not-the-token");
+  EXPECT_EQ(wrong.post("/calibrations", {{"name", "wrong-token"}}).status, 401);
+  EXPECT_EQ(wrong.del("/sessions/anything").status, 401);
+
+  EXPECT_EQ(bench_.api().get("/status").status, 200) << "GET routes stay open";
+  const ApiClient authorised(bench_.rig().port, kToken);
+  const Reply started = authorised.post("/calibrations", {{"name", "with-token"}});
+  EXPECT_EQ(started.status, 202) << started.body;
+  const Reply cancelled = authorised.post("/cancel");
+  EXPECT_GE(cancelled.status, 200) << cancelled.body;
+  EXPECT_LT(cancelled.status, 300) << cancelled.body;
+  EXPECT_EQ(bench_.stop(), 0) << bench_.daemon().output();
+}
+
+TEST_F(ApiRules, AForeignHostHeaderIsRefused) {
+  const Reply foreign = bench_.api().get("/status", {{"Host", "attacker.example:8470"}});
+  EXPECT_EQ(foreign.status, 403) << foreign.body;
+  EXPECT_EQ(foreign.code(), "foreign_host") << foreign.body;
+  EXPECT_EQ(bench_.api()
+                .get("/status", {{"Host", "localhost:" + std::to_string(bench_.rig().port)}})
+                .status,
+            200);
+  EXPECT_EQ(bench_.api().get("/status", {{"Host", host()}}).status, 200);
+}
+
+TEST_F(ApiRules, ATenMegabyteBodyIs413) {
+  constexpr std::size_t kTenMB = 10 * 1024 * 1024;
+  const std::string head =
+      "POST /calibrations HTTP/1.1\r\nHost: " + host() + "\r\nAuthorization: Bearer " + kToken +
+      "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(kTenMB) +
+      "\r\n\r\n";
+  const RawReply reply = raw_request(bench_.rig().port, head, kTenMB);
+  EXPECT_EQ(reply.status, 413) << reply.text.substr(0, 400);
+  EXPECT_NE(reply.text.find("body_too_large"), std::string::npos) << reply.text.substr(0, 400);
+  EXPECT_EQ(bench_.api().get("/status").status, 200) << "the daemon survives it";
+}
+
+TEST_F(ApiRules, PathTraversalInAnIdIs400) {
+  const ApiClient authorised(bench_.rig().port, kToken);
+  for (const std::string& path :
+       {"/sessions/..%2F..%2Fetc%2Fpasswd", "/sessions/..", "/calibrations/..%2Fsessions",
+        "/sessions/..%2Fcurrent-calibration/maps/maps.json"}) {
+    const Reply reply = authorised.get(path);
+    EXPECT_EQ(reply.status, 400) << path << ": " << reply.body;
+    EXPECT_EQ(reply.code(), "invalid_id") << path << ": " << reply.body;
+  }
+  const Reply resume = authorised.post("/sessions/..%2F..%2Ftmp/resume");
+  EXPECT_EQ(resume.status, 400) << resume.body;
+  const Reply removed = authorised.del("/sessions/..%2Fcalibrations");
+  EXPECT_EQ(removed.status, 400) << removed.body;
+  const Reply malformed = authorised.post_text("/sessions", "{\"name\": ");
+  EXPECT_EQ(malformed.status, 400) << malformed.body;
+  EXPECT_EQ(malformed.code(), "malformed_json") << malformed.body;
+}
+
+// Beyond loopback without a token file, horizond refuses to start. The
+// address is TEST-NET-1 (RFC 5737), never this machine's: nothing can
+// listen there or be reached, whatever the daemon does.
+TEST(ApiListen, BeyondLoopbackWithoutATokenFileIsRefused) {
+  HORIZON_IT_TRY({
+    const TempDir dir("horizon-it-listen");
+    const RigFiles rig = write_rig(dir.path(), RigOptions{});
+    const ProgramRun run =
+        run_program({horizond_binary().string(), "--config", rig.config.string(), "--state-dir",
+                     rig.state_dir.string(), "--listen", "192.0.2.1:" + std::to_string(rig.port)},
+                    30s);
+    EXPECT_NE(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("token"), std::string::npos)
+        << "the refusal should say a token file is needed:\n"
+        << run.output;
+  });
+}
+
+}  // namespace
+}  // namespace horizon::integration

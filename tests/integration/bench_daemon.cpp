@@ -1,0 +1,42 @@
+#include "bench_daemon.hpp"
+
+#include "bench_jobs.hpp"
+#include "prepared_bench.hpp"
+
+namespace horizon::integration {
+
+BenchDaemon::BenchDaemon(RigOptions options)
+    : options_(std::move(options)), rig_(write_rig(dir_.path(), options_)) {}
+
+BenchDaemon::~BenchDaemon() {
+  events_.reset();
+  daemon_.reset();
+}
+
+void BenchDaemon::use_prepared_calibration() {
+  copy_calibration(prepared_bench(), rig_.state_dir);
+}
+
+void BenchDaemon::start() {
+  events_.reset();
+  daemon_ = std::make_unique<DaemonProcess>(rig_);
+  daemon_->start();
+  api_ = std::make_unique<ApiClient>(rig_.port, "");
+  events_ = std::make_unique<EventStream>(rig_.port, 0);
+}
+
+int BenchDaemon::stop() {
+  events_.reset();
+  return daemon_->stop();
+}
+
+int BenchDaemon::kill_hard() {
+  events_.reset();
+  return daemon_->kill_hard();
+}
+
+fs::path BenchDaemon::session(const std::string& id) const {
+  return session_folder(rig_.state_dir, id);
+}
+
+}  // namespace horizon::integration

@@ -1,0 +1,56 @@
+#pragma once
+
+// One test's daemon: a sim rig in a temporary folder (optionally with a copy
+// of the prepared calibration), horizond on it, a client and its event stream.
+
+#include <memory>
+
+#include "api_client.hpp"
+#include "daemon_process.hpp"
+
+namespace horizon::integration {
+
+class BenchDaemon {
+ public:
+  explicit BenchDaemon(RigOptions options = {});
+  // The event stream goes before the daemon; a running daemon is killed.
+  ~BenchDaemon();
+  BenchDaemon(const BenchDaemon&) = delete;
+  BenchDaemon& operator=(const BenchDaemon&) = delete;
+
+  // Copies the prepared bench's calibration into the state directory
+  // (throws when the prepared bench could not be made).
+  void use_prepared_calibration();
+  // Starts horizond (again, after a stop or kill) and follows its events
+  // from the first one it kept.
+  void start();
+  int stop();       // SIGTERM: the exit code
+  int kill_hard();  // SIGKILL
+
+  const fs::path& folder() const { return dir_.path(); }
+  const RigFiles& rig() const { return rig_; }
+  const RigOptions& options() const { return options_; }
+  DaemonProcess& daemon() { return *daemon_; }
+  const ApiClient& api() const { return *api_; }
+  EventStream& events() { return *events_; }
+  fs::path session(const std::string& id) const;
+
+ private:
+  TempDir dir_;
+  RigOptions options_;
+  RigFiles rig_;
+  std::unique_ptr<DaemonProcess> daemon_;
+  std::unique_ptr<ApiClient> api_;
+  std::unique_ptr<EventStream> events_;
+};
+
+// Fails the current test with the daemon's output when `body` throws (the
+// harness throws with the events and the daemon's log).
+#define HORIZON_IT_TRY(body)                         \
+  try {                                              \
+    body;                                            \
+  } catch (const std::exception& horizon_it_error) { \
+    FAIL() << horizon_it_error.what();               \
+  }
+
+}  // namespace horizon::integration

@@ -1,0 +1,105 @@
+// kill -9 during the fifth lamp (S): the relay board keeps that lamp on, as a
+// real board outlives the process that switched it; `horizond --all-off`
+// (systemd's ExecStopPost) and the next start switch it off; the session is
+// interrupted, resumes through the API and completes without rewriting a
+// captured image, with the same maps as an uninterrupted run.
+//
+// The sim camera's noise depends on the seed, the bench's state (target, lamps
+// lit, exposure) and how often this camera object has rendered that state
+// (drivers/sim/src/sim_camera.cpp). Each state is rendered once per process
+// here, so the restarted daemon's S..NW frames get the same noise as the
+// uninterrupted run's, and the maps can be compared byte for byte.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "bench_daemon.hpp"
+#include "bench_jobs.hpp"
+#include "prepared_bench.hpp"
+
+namespace horizon::integration {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr int kChannelS = 4;  // config/rig.sim.json: lamp S on relay channel 4
+
+std::vector<bool> only_on(int channel) {
+  std::vector<bool> contacts(8, false);
+  contacts[static_cast<std::size_t>(channel)] = true;
+  return contacts;
+}
+
+TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
+  HORIZON_IT_TRY({
+    const PreparedBench& reference = prepared_bench();
+    RigOptions options = reference.options;
+    options.settle_ms = 400;  // a wide window to kill in while S is on and settling
+    BenchDaemon bench(options);
+    bench.use_prepared_calibration();
+    bench.start();
+
+    const std::size_t from = bench.events().mark();
+    const std::string id = start_capture(bench.api(), "crash");
+    std::size_t cursor = from;
+    EXPECT_EQ(answer_next_prompt(bench.api(), bench.events(), cursor), "place_target");
+    // The board's state file is the trigger (it changes the moment S goes
+    // on); the progress event naming S must have come by then or soon after,
+    // well inside the settle time.
+    ASSERT_TRUE(wait_relay_on(bench.rig().relay_state, kChannelS, 60s))
+        << "lamp S never went on; events:\n"
+        << bench.events().describe();
+    EXPECT_NO_THROW(wait_progress_at_lamp(bench.events(), id, "S", from, 200ms));
+    EXPECT_EQ(bench.kill_hard(), -9);
+
+    EXPECT_EQ(relay_state(bench.rig().relay_state), only_on(kChannelS))
+        << "the board must keep lamp S on after a kill -9, as real relays do";
+    const nlohmann::json killed = read_manifest(bench.session(id));
+    EXPECT_EQ(killed.value("state", ""), "capturing");
+    const std::map<std::string, std::string> before = target_checksums(bench.session(id));
+    ASSERT_EQ(before.size(), 4u) << killed["images"];
+    for (const std::string& lamp : {"N", "NE", "E", "SE"}) {
+      EXPECT_TRUE(before.count(lamp)) << "target " << lamp << " is not in " << killed["images"];
+    }
+    EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");
+
+    const ProgramRun all_off = run_program(
+        {horizond_binary().string(), "--all-off", "--config", bench.rig().config.string()}, 30s);
+    EXPECT_EQ(all_off.exit_code, 0) << all_off.output;
+    EXPECT_EQ(relay_state(bench.rig().relay_state), std::vector<bool>(8, false)) << all_off.output;
+
+    // A board left with S on again (as if ExecStopPost never ran): the start switches it off.
+    write_relay_state(bench.rig().relay_state, only_on(kChannelS));
+    bench.start();
+    EXPECT_EQ(relay_state(bench.rig().relay_state), std::vector<bool>(8, false))
+        << "horizond started without switching every lamp off";
+    const Reply session = bench.api().get("/sessions/" + id);
+    ASSERT_EQ(session.status, 200) << session.body;
+    EXPECT_EQ(session.json.value("state", ""), "interrupted") << session.body;
+
+    const std::size_t resumed_from = bench.events().mark();
+    EXPECT_EQ(resume_session(bench.api(), id), id);
+    const JobOutcome resumed = run_job(bench.api(), bench.events(), id, resumed_from);
+    EXPECT_EQ(resumed.done.value("state", ""), "complete") << resumed.done << "\n"
+                                                           << bench.daemon().output();
+    EXPECT_EQ(resumed.prompts, std::vector<std::string>{"place_target"});
+
+    const std::map<std::string, std::string> after = target_checksums(bench.session(id));
+    for (const auto& [lamp, sum] : before) {
+      EXPECT_EQ(after.count(lamp) ? after.at(lamp) : "", sum)
+          << "target " << lamp << " changed across the crash";
+    }
+    EXPECT_EQ(after, target_checksums(reference.session()))
+        << "the resumed session's targets differ from the uninterrupted run's";
+    EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");
+    const std::vector<std::string> differing =
+        differing_files(reference.maps(), bench.session(id) / "maps", map_image_files());
+    EXPECT_TRUE(differing.empty()) << "maps that differ from the uninterrupted run's:\n"
+                                   << join_lines(differing);
+    EXPECT_EQ(bench.stop(), 0) << bench.daemon().output();
+  });
+}
+
+}  // namespace
+}  // namespace horizon::integration

@@ -1,0 +1,105 @@
+// A state directory on a small tmpfs: with no room a session is refused (507
+// disk_full) before a lamp goes on; when the disk fills during the capture
+// the session fails with disk_full, lamps off, and nothing is listed that is
+// not on disk. Mounting needs root; elsewhere the test skips, saying so.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/mount.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cstring>
+
+#include "bench_daemon.hpp"
+#include "bench_jobs.hpp"
+
+namespace horizon::integration {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr std::uintmax_t kMiB = 1024 * 1024;
+// The store wants about 22 MB free for a 320x240 session (daemon/store/README.md).
+constexpr std::uintmax_t kTmpfsSize = 40 * kMiB;
+
+class TmpfsMount {
+ public:
+  TmpfsMount(const fs::path& where, std::uintmax_t bytes) : where_(where) {
+    const std::string options = "size=" + std::to_string(bytes);
+    if (::mount("tmpfs", where.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      error_ = std::strerror(errno);
+    }
+  }
+  ~TmpfsMount() {
+    if (error_.empty()) {
+      ::umount2(where_.c_str(), MNT_DETACH);
+    }
+  }
+  TmpfsMount(const TmpfsMount&) = delete;
+  TmpfsMount& operator=(const TmpfsMount&) = delete;
+  const std::string& error() const { return error_; }
+
+ private:
+  fs::path where_;
+  std::string error_;
+};
+
+std::uintmax_t free_bytes(const fs::path& folder) {
+  struct statvfs stats {};
+  ::statvfs(folder.c_str(), &stats);
+  return static_cast<std::uintmax_t>(stats.f_bavail) * stats.f_frsize;
+}
+
+// Takes all the free space of the file system but `leave` bytes.
+void fill_leaving(const fs::path& file, std::uintmax_t leave) {
+  const std::uintmax_t available = free_bytes(file.parent_path());
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(fd, 0) << std::strerror(errno);
+  const auto size = static_cast<off_t>(available > leave ? available - leave : 0);
+  EXPECT_EQ(::posix_fallocate(fd, 0, size), 0);
+  ::close(fd);
+}
+
+TEST(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
+  if (::geteuid() != 0) {
+    GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
+  }
+  HORIZON_IT_TRY({
+    BenchDaemon bench;
+    const TmpfsMount tmpfs(bench.rig().state_dir, kTmpfsSize);
+    if (!tmpfs.error().empty()) {
+      GTEST_SKIP() << "cannot mount a tmpfs on " << bench.rig().state_dir << ": " << tmpfs.error();
+    }
+    bench.use_prepared_calibration();
+    bench.start();
+    const fs::path filler = bench.rig().state_dir / "filler";
+
+    fill_leaving(filler, 1 * kMiB);
+    const Reply refused = bench.api().post("/sessions", {{"name", "no-room"}});
+    EXPECT_EQ(refused.status, 507) << refused.body;
+    EXPECT_EQ(refused.code(), "disk_full") << refused.body;
+    fs::remove(filler);
+
+    const std::size_t from = bench.events().mark();
+    const std::string id = start_capture(bench.api(), "fills-up");
+    // Room for session.json's rewrites, none for a frame.
+    fill_leaving(filler, 48 * 1024);
+    std::size_t cursor = from;
+    EXPECT_EQ(answer_next_prompt(bench.api(), bench.events(), cursor), "place_target");
+    const nlohmann::json done = wait_job_done(bench.events(), id, from);
+    EXPECT_EQ(done.value("state", ""), "failed") << done;
+    EXPECT_EQ(done.value("failure", nlohmann::json::object()).value("code", ""), "disk_full")
+        << done;
+
+    EXPECT_EQ(relay_state(bench.rig().relay_state), std::vector<bool>(8, false));
+    EXPECT_EQ(sim_relays(bench.api()).contacts, std::vector<bool>(8, false));
+    EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");
+    const Reply session = bench.api().get("/sessions/" + id);
+    EXPECT_EQ(session.json.value("state", ""), "failed") << session.body;
+    EXPECT_EQ(bench.stop(), 0) << bench.daemon().output();
+  });
+}
+
+}  // namespace
+}  // namespace horizon::integration

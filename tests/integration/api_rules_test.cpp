@@ -28,7 +28,11 @@ class ApiRules : public ::testing::Test {
 
   void SetUp() override {
     std::ofstream(token_dir_.path() / "token") << kToken << "\n";
-    HORIZON_IT_TRY(bench_.start());
+    try {
+      bench_.start();
+    } catch (const std::exception& error) {
+      FAIL() << error.what();  // a fatal failure in SetUp skips the test body
+    }
   }
 
   std::string host() const { return "127.0.0.1:" + std::to_string(bench_.rig().port); }
@@ -86,7 +90,7 @@ TEST_F(ApiRules, ATenMegabyteBodyIs413) {
 
 TEST_F(ApiRules, PathTraversalInAnIdIs400) {
   const ApiClient authorised(bench_.rig().port, kToken);
-  for (const std::string& path :
+  for (const char* path :
        {"/sessions/..%2F..%2Fetc%2Fpasswd", "/sessions/..", "/calibrations/..%2Fsessions",
         "/sessions/..%2Fcurrent-calibration/maps/maps.json"}) {
     const Reply reply = authorised.get(path);
@@ -106,7 +110,7 @@ TEST_F(ApiRules, PathTraversalInAnIdIs400) {
 // address is TEST-NET-1 (RFC 5737), never this machine's: nothing can
 // listen there or be reached, whatever the daemon does.
 TEST(ApiListen, BeyondLoopbackWithoutATokenFileIsRefused) {
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     const TempDir dir("horizon-it-listen");
     const RigFiles rig = write_rig(dir.path(), RigOptions{});
     const ProgramRun run =

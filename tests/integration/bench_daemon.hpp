@@ -3,6 +3,9 @@
 // One test's daemon: a sim rig in a temporary folder (optionally with a copy
 // of the prepared calibration), horizond on it, a client and its event stream.
 
+#include <gtest/gtest.h>
+
+#include <exception>
 #include <memory>
 
 #include "api_client.hpp"
@@ -44,13 +47,15 @@ class BenchDaemon {
   std::unique_ptr<EventStream> events_;
 };
 
-// Fails the current test with the daemon's output when `body` throws (the
-// harness throws with the events and the daemon's log).
-#define HORIZON_IT_TRY(body)                         \
-  try {                                              \
-    body;                                            \
-  } catch (const std::exception& horizon_it_error) { \
-    FAIL() << horizon_it_error.what();               \
+// Runs a test's body, failing the test with the message when it throws
+// (the harness throws with the events so far and the daemon's output).
+template <class Body>
+void run_or_fail(Body&& body) {
+  try {
+    body();
+  } catch (const std::exception& error) {
+    ADD_FAILURE() << error.what();
   }
+}
 
 }  // namespace horizon::integration

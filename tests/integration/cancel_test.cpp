@@ -44,7 +44,7 @@ std::string describe_log(const SimRelays& relays, double origin_ms) {
 }
 
 TEST(Cancel, MidLampSwitchesEveryLampOffWithin100MsAndInterruptsTheSession) {
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     RigOptions options;
     options.settle_ms = 300;  // the cancel lands while NE settles
     BenchDaemon bench(options);

@@ -32,7 +32,7 @@ std::vector<bool> only_on(int channel) {
 }
 
 TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     const PreparedBench& reference = prepared_bench();
     RigOptions options = reference.options;
     options.settle_ms = 400;  // a wide window to kill in while S is on and settling
@@ -59,7 +59,7 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
     EXPECT_EQ(killed.value("state", ""), "capturing");
     const std::map<std::string, std::string> before = target_checksums(bench.session(id));
     ASSERT_EQ(before.size(), 4u) << killed["images"];
-    for (const std::string& lamp : {"N", "NE", "E", "SE"}) {
+    for (const char* lamp : {"N", "NE", "E", "SE"}) {
       EXPECT_TRUE(before.count(lamp)) << "target " << lamp << " is not in " << killed["images"];
     }
     EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");

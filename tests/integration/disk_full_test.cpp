@@ -65,7 +65,7 @@ TEST(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
   if (::geteuid() != 0) {
     GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
   }
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     BenchDaemon bench;
     const TmpfsMount tmpfs(bench.rig().state_dir, kTmpfsSize);
     if (!tmpfs.error().empty()) {

@@ -49,7 +49,7 @@ void expect_failed_cleanly(BenchDaemon& bench, const std::string& id, const Faul
 
 TEST_P(Faults, EndTheSessionFailedWithItsCodeAndEveryLampOff) {
   const FaultCase& fault = GetParam();
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     BenchDaemon bench;
     bench.use_prepared_calibration();
     bench.start();
@@ -89,12 +89,12 @@ INSTANTIATE_TEST_SUITE_P(
         // Every frame overexposed: the dark one has no light to saturate, N does.
         FaultCase{"saturation", {{"overexposed", 9}}, "saturated", "N", "N"},
         FaultCase{"relay_board_unplugged", {{"unplug_relays", true}}, "relay_fault", "relay", ""}),
-    [](const ::testing::TestParamInfo<FaultCase>& info) { return info.param.name; });
+    [](const ::testing::TestParamInfo<FaultCase>& param_info) { return param_info.param.name; });
 
 // A rig whose relay board is not plugged in: horizond refuses to start,
 // naming the board, rather than serving a bench that cannot switch its lamps.
 TEST(BoardNotFound, HorizondExitsOneNamingTheBoard) {
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     const TempDir dir("horizon-it-noboard");
     RigOptions options;
     options.relays_backend = "usb-hid";

@@ -40,7 +40,7 @@ std::vector<std::string> differing_images(const fs::path& session, const fs::pat
 }
 
 TEST(FullCapture, CalibrationAndCaptureThroughTheApiComplete) {
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     const PreparedBench& bench = prepared_bench();
     EXPECT_EQ(bench.calibration_prompts,
               (std::vector<std::string>{"place_white_reference", "place_checkerboard"}));
@@ -60,7 +60,7 @@ TEST(FullCapture, CalibrationAndCaptureThroughTheApiComplete) {
 }
 
 TEST(FullCapture, MapsAreByteIdenticalToSynthThenProcess) {
-  HORIZON_IT_TRY({
+  run_or_fail([&] {
     const PreparedBench& bench = prepared_bench();
     const TempDir dir("horizon-it-offline");
     const RigFiles rig = write_rig(dir.path(), bench.options);

@@ -48,6 +48,18 @@ void collect_images(const nlohmann::json& node, const std::string& name,
 
 }  // namespace
 
+void wait_idle_event(EventStream& events, std::size_t from, std::chrono::milliseconds timeout) {
+  const std::optional<Event> idle = events.next(
+      [](const Event& event) {
+        return event.type == "state" && event.data.value("state", "") == "idle";
+      },
+      timeout, &from);
+  if (!idle) {
+    throw std::runtime_error("the sequencer did not report idle after the job; events:\n" +
+                             events.describe());
+  }
+}
+
 std::string start_calibration(const ApiClient& api, const std::string& name) {
   return started_id(api.post("/calibrations", {{"name", name}}), "POST /calibrations");
 }
@@ -103,6 +115,7 @@ JobOutcome run_job(const ApiClient& api, EventStream& events, const std::string&
     }
     if (event->type == "job_done") {
       outcome.done = event->data;
+      wait_idle_event(events, cursor);
       return outcome;
     }
     outcome.prompts.push_back(event->data.value("kind", ""));

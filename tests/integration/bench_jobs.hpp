@@ -35,8 +35,15 @@ std::string answer_next_prompt(const ApiClient& api, EventStream& events, std::s
 nlohmann::json wait_job_done(EventStream& events, const std::string& id, std::size_t from = 0,
                              std::chrono::milliseconds timeout = std::chrono::seconds(120));
 
+// The `state` event saying the sequencer is idle, from event index `from`.
+// horizond publishes job_done just before it frees the job slot, so a job
+// started on job_done alone can meet 409 busy; this is the event to wait for.
+void wait_idle_event(EventStream& events, std::size_t from,
+                     std::chrono::milliseconds timeout = std::chrono::seconds(30));
+
 // Answers every prompt (from event index `from`) until job `id` ends; the
-// job_done data and the prompt kinds in the order they came.
+// job_done data and the prompt kinds in the order they came. Returns once
+// the sequencer is idle again.
 struct JobOutcome {
   nlohmann::json done;
   std::vector<std::string> prompts;

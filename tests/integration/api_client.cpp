@@ -102,7 +102,11 @@ Reply ApiClient::post_text(const std::string& path, const std::string& body,
 
 Reply ApiClient::del(const std::string& path, const httplib::Headers& headers) const {
   httplib::Client client = client_for(port_);
-  return reply_of(client.Delete(path, with_token(headers)));
+  // httplib sends no Content-Length on a DELETE without a body (nor does
+  // curl); horizond wants one (see ApiRules.DeleteWithoutABodyNeedsNoContentLength).
+  httplib::Headers sent = with_token(headers);
+  sent.emplace("Content-Length", "0");
+  return reply_of(client.Delete(path, sent));
 }
 
 RawReply raw_request(int port, const std::string& head, std::size_t body_bytes,

@@ -106,6 +106,16 @@ TEST_F(ApiRules, PathTraversalInAnIdIs400) {
   EXPECT_EQ(malformed.code(), "malformed_json") << malformed.body;
 }
 
+// curl -X DELETE and httplib's Delete send no Content-Length when there is
+// no body (RFC 9110 needs none); the 411 rule is for bodies that never end.
+TEST_F(ApiRules, DeleteWithoutABodyNeedsNoContentLength) {
+  const std::string head = "DELETE /sessions/no-such-session HTTP/1.1\r\nHost: " + host() +
+                           "\r\nAuthorization: Bearer " + kToken + "\r\nConnection: close\r\n\r\n";
+  const RawReply reply = raw_request(bench_.rig().port, head, 0);
+  EXPECT_EQ(reply.status, 404) << reply.text;
+  EXPECT_NE(reply.text.find("not_found"), std::string::npos) << reply.text;
+}
+
 // Beyond loopback without a token file, horizond refuses to start. The
 // address is TEST-NET-1 (RFC 5737), never this machine's: nothing can
 // listen there or be reached, whatever the daemon does.

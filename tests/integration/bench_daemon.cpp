@@ -1,5 +1,7 @@
 #include "bench_daemon.hpp"
 
+#include <fstream>
+
 #include "bench_jobs.hpp"
 #include "prepared_bench.hpp"
 
@@ -15,6 +17,11 @@ BenchDaemon::~BenchDaemon() {
 
 void BenchDaemon::use_prepared_calibration() {
   copy_calibration(prepared_bench(), rig_.state_dir);
+}
+
+void BenchDaemon::change_options(const RigOptions& options) {
+  options_ = options;
+  std::ofstream(rig_.config, std::ios::trunc) << sim_rig_json(options_, rig_).dump(2) << "\n";
 }
 
 void BenchDaemon::start() {

@@ -24,6 +24,8 @@ class BenchDaemon {
   // Copies the prepared bench's calibration into the state directory
   // (throws when the prepared bench could not be made).
   void use_prepared_calibration();
+  // Rewrites the rig config (same state, board and port) for the next start.
+  void change_options(const RigOptions& options);
   // Starts horizond (again, after a stop or kill) and follows its events
   // from the first one it kept.
   void start();

@@ -6,6 +6,8 @@
 // Linux is CLOCK_MONOTONIC, one clock for every process on the machine; the
 // test's steady_clock readings are on the same clock. The test checks that
 // assumption against the daemon's start-up all-off before relying on it.
+// t_ms comes in whole milliseconds (truncated), so a switch in the same
+// millisecond as the cancel can read up to 1 ms before it.
 
 #include <gtest/gtest.h>
 
@@ -83,6 +85,17 @@ TEST(Cancel, MidLampSwitchesEveryLampOffWithin100MsAndInterruptsTheSession) {
     EXPECT_EQ(contacts_at(relays, cancel_ms + kCancelLimitMs), std::vector<bool>(8, false))
         << "lamps still on 100 ms after the cancel; log relative to the cancel:\n"
         << log;
+
+    for (const RelaySwitchLog& entry : relays.log) {
+      if (entry.t_ms >= cancel_ms - 1.0 &&
+          contacts_at(relays, entry.t_ms) == std::vector<bool>(8, false)) {
+        // What was measured, for the record (the assertion is the one above).
+        ::testing::Test::RecordProperty(
+            "lamps_off_within_ms_of_cancel",
+            std::to_string(std::max(0.0, entry.t_ms + 1.0 - cancel_ms)));
+        break;
+      }
+    }
 
     const Reply session = bench.api().get("/sessions/" + id);
     EXPECT_EQ(session.json.value("state", ""), "interrupted") << session.body;

@@ -35,7 +35,9 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
   run_or_fail([&] {
     const PreparedBench& reference = prepared_bench();
     RigOptions options = reference.options;
-    options.settle_ms = 400;  // a wide window to kill in while S is on and settling
+    // A window to kill in while S is on and settling, wide even under the
+    // sanitizers (the state file shows S on within a few ms).
+    options.settle_ms = 200;
     BenchDaemon bench(options);
     bench.use_prepared_calibration();
     bench.start();
@@ -71,6 +73,7 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
 
     // A board left with S on again (as if ExecStopPost never ran): the start switches it off.
     write_relay_state(bench.rig().relay_state, only_on(kChannelS));
+    bench.change_options(reference.options);  // the settle time changes no image
     bench.start();
     EXPECT_EQ(relay_state(bench.rig().relay_state), std::vector<bool>(8, false))
         << "horizond started without switching every lamp off";

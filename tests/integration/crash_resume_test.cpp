@@ -35,9 +35,9 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
   run_or_fail([&] {
     const PreparedBench& reference = prepared_bench();
     RigOptions options = reference.options;
-    // A window to kill in while S is on and settling, wide even under the
-    // sanitizers (the state file shows S on within a few ms).
-    options.settle_ms = 200;
+    // The window to kill in, while S is on and settling: wide enough for
+    // the progress event to arrive first even under the sanitizers.
+    options.settle_ms = 300;
     BenchDaemon bench(options);
     bench.use_prepared_calibration();
     bench.start();
@@ -46,13 +46,12 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
     const std::string id = start_capture(bench.api(), "crash");
     std::size_t cursor = from;
     EXPECT_EQ(answer_next_prompt(bench.api(), bench.events(), cursor), "place_target");
-    // The board's state file is the trigger (it changes the moment S goes
-    // on); the progress event naming S must have come by then or soon after,
-    // well inside the settle time.
-    ASSERT_TRUE(wait_relay_on(bench.rig().relay_state, kChannelS, 60s))
-        << "lamp S never went on; events:\n"
+    // The sequencer reports the lamp before it switches it on; the board's
+    // state file then shows the moment S is on.
+    wait_progress_at_lamp(bench.events(), id, "S", from);
+    ASSERT_TRUE(wait_relay_on(bench.rig().relay_state, kChannelS, 2s))
+        << "lamp S did not go on within 2 s of its progress event; events:\n"
         << bench.events().describe();
-    EXPECT_NO_THROW(wait_progress_at_lamp(bench.events(), id, "S", from, 200ms));
     EXPECT_EQ(bench.kill_hard(), -9);
 
     EXPECT_EQ(relay_state(bench.rig().relay_state), only_on(kChannelS))

@@ -40,8 +40,8 @@ class TempDir {
 // frames and short but real settle and exposure times keep the suite fast,
 // under the sanitizers too.
 struct RigOptions {
-  int width = 320;
-  int height = 240;
+  int width = 160;
+  int height = 120;
   int settle_ms = 40;
   double exposure_us = 20000.0;
   double latency_ms = 5.0;

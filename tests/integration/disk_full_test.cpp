@@ -20,7 +20,7 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr std::uintmax_t kMiB = 1024 * 1024;
-// The store wants about 22 MB free for a 320x240 session (daemon/store/README.md).
+// The store wants about 17 MB free for a 160x120 session (daemon/store/README.md).
 constexpr std::uintmax_t kTmpfsSize = 40 * kMiB;
 
 class TmpfsMount {

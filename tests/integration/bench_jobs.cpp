@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <thread>
 
 #include "horizon/pipeline/io/sha256.hpp"
 
@@ -48,16 +49,22 @@ void collect_images(const nlohmann::json& node, const std::string& name,
 
 }  // namespace
 
-void wait_idle_event(EventStream& events, std::size_t from, std::chrono::milliseconds timeout) {
-  const std::optional<Event> idle = events.next(
-      [](const Event& event) {
-        return event.type == "state" && event.data.value("state", "") == "idle";
-      },
-      timeout, &from);
-  if (!idle) {
-    throw std::runtime_error("the sequencer did not report idle after the job; events:\n" +
-                             events.describe());
+void wait_idle_after(const ApiClient& api, const std::string& id,
+                     std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  Reply status;
+  while (std::chrono::steady_clock::now() < deadline) {
+    status = api.get("/status");
+    const nlohmann::json sequencer =
+        status.json.is_object() ? status.json.value("sequencer", status.json) : nlohmann::json();
+    const nlohmann::json last = sequencer.value("last_job", nlohmann::json());
+    if (sequencer.value("state", "") == "idle" && last.is_object() && last.value("id", "") == id) {
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  throw std::runtime_error("GET /status never said idle after job " + id + ": " +
+                           reply_text(status));
 }
 
 std::string start_calibration(const ApiClient& api, const std::string& name) {
@@ -115,7 +122,7 @@ JobOutcome run_job(const ApiClient& api, EventStream& events, const std::string&
     }
     if (event->type == "job_done") {
       outcome.done = event->data;
-      wait_idle_event(events, cursor);
+      wait_idle_after(api, id);
       return outcome;
     }
     outcome.prompts.push_back(event->data.value("kind", ""));

@@ -35,10 +35,11 @@ std::string answer_next_prompt(const ApiClient& api, EventStream& events, std::s
 nlohmann::json wait_job_done(EventStream& events, const std::string& id, std::size_t from = 0,
                              std::chrono::milliseconds timeout = std::chrono::seconds(120));
 
-// The `state` event saying the sequencer is idle, from event index `from`.
-// horizond publishes job_done just before it frees the job slot, so a job
-// started on job_done alone can meet 409 busy; this is the event to wait for.
-void wait_idle_event(EventStream& events, std::size_t from,
+// Polls GET /status until the sequencer is idle with `id` as its last job.
+// horizond publishes job_done and the idle state event just before it frees
+// the job slot, so a job started on either event alone can meet 409 busy;
+// the status turns idle only once the slot is free.
+void wait_idle_after(const ApiClient& api, const std::string& id,
                      std::chrono::milliseconds timeout = std::chrono::seconds(30));
 
 // Answers every prompt (from event index `from`) until job `id` ends; the

@@ -31,13 +31,32 @@ std::vector<bool> only_on(int channel) {
   return contacts;
 }
 
+// session.json lists `count` target images (it is rewritten atomically, so
+// a read sees the old manifest or the new one).
+bool wait_targets_listed(const fs::path& session, std::size_t count,
+                         std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  do {
+    try {
+      const nlohmann::json manifest = read_manifest(session);
+      if (manifest["images"].value("target", nlohmann::json::object()).size() >= count) {
+        return true;
+      }
+    } catch (const std::exception&) {
+      // not there yet
+    }
+    std::this_thread::sleep_for(2ms);
+  } while (std::chrono::steady_clock::now() < deadline);
+  return false;
+}
+
 TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
   run_or_fail([&] {
     const PreparedBench& reference = prepared_bench();
     RigOptions options = reference.options;
     // The window to kill in, while S is on and settling: wide enough for
     // the progress event to arrive first even under the sanitizers.
-    options.settle_ms = 300;
+    options.settle_ms = 400;
     BenchDaemon bench(options);
     bench.use_prepared_calibration();
     bench.start();
@@ -52,6 +71,10 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
     ASSERT_TRUE(wait_relay_on(bench.rig().relay_state, kChannelS, 2s))
         << "lamp S did not go on within 2 s of its progress event; events:\n"
         << bench.events().describe();
+    // The sequencer stores each image on a writer thread while the next lamp
+    // settles: kill once SE's image is listed, still inside S's settle time.
+    EXPECT_TRUE(wait_targets_listed(bench.session(id), 4, 300ms))
+        << "the first four targets were not stored while S settled";
     EXPECT_EQ(bench.kill_hard(), -9);
 
     EXPECT_EQ(relay_state(bench.rig().relay_state), only_on(kChannelS))

@@ -50,6 +50,8 @@ horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemo
 # The sd_notify test runs the real horizond.
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
+# The `horizon` client commands against a fake horizond on loopback (horizon/client/).
+horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
 # horizond as a process through its HTTP API on the sim bench (issue 7): the
 # tests start the built horizond and horizon, so they are built first.
 if(TARGET horizond AND TARGET horizon)

@@ -83,5 +83,114 @@ TEST_F(SequencerTest, TheHeartbeatKeepsComingWhileIdleAndWhileAPromptWaits) {
   wait_idle();
 }
 
+TEST_F(SequencerTest, ACaptureWarnsOfAnOldCalibration) {
+  // The store dates the calibration two days back.
+  store_.reset();
+  StoreOptions options;
+  options.clock = [] { return std::chrono::system_clock::now() - 48h; };
+  store_ = SessionStore::open(dir_.path() / "state", options);
+  SequencerSettings settings = fast_settings();
+  settings.calibration_warn_age = 24h;
+  start(settings);
+  calibrate();
+  EXPECT_TRUE(events_of("warning").empty());
+  const std::string id = capture();
+  EXPECT_EQ(store_->session(id).state, kComplete);
+  const std::vector<Event> warnings = events_of("warning");
+  ASSERT_EQ(warnings.size(), 1U);
+  const std::string message = warnings[0].data.at("message");
+  EXPECT_NE(message.find("2 days"), std::string::npos) << message;
+}
+
+TEST_F(SequencerTest, StatusIsReadFreelyDuringACapture) {
+  start();
+  calibrate();
+  std::atomic<bool> done{false};
+  std::atomic<long> reads{0};
+  std::vector<std::jthread> readers;
+  for (int i = 0; i < 4; ++i) {
+    readers.emplace_back([&] {
+      while (!done) {
+        const nlohmann::json status = to_json(sequencer().status());
+        EXPECT_TRUE(status.contains("state"));
+        ++reads;
+        std::this_thread::sleep_for(100us);  // an API worker's pace, not a spin
+      }
+    });
+  }
+  const std::string id = capture();
+  done = true;
+  readers.clear();
+  EXPECT_EQ(store_->session(id).state, kComplete);
+  EXPECT_GT(reads.load(), 0);
+  // Every state the capture went through, in order, without repeats, back to idle.
+  std::vector<std::string> states;
+  for (const Event& event : events_of("state")) {
+    const std::string state = event.data.at("state");
+    const bool ours = event.data.at("id") == id;
+    if ((ours || !states.empty()) && (states.empty() || states.back() != state)) {
+      states.push_back(state);
+    }
+  }
+  EXPECT_EQ(states,
+            (std::vector<std::string>{"waiting_for_operator", "capturing", "processing", "idle"}));
+}
+
+TEST_F(SequencerTest, DestroyingTheSequencerMidCaptureLeavesEveryLampOff) {
+  start();
+  calibrate();
+  SequencerSettings slow = fast_settings();
+  slow.capture.settle = 300ms;
+  start(slow);
+  const std::string id = sequencer().start_capture("small-objects");
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (all_lamps_off() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_FALSE(all_lamps_off()) << "no lamp came on";
+  sequencer_.reset();
+  EXPECT_TRUE(all_lamps_off());
+  EXPECT_EQ(store_->session(id).state, kInterrupted);
+}
+
+TEST_F(SequencerTest, ALampWaitsForItsDutyCycleBudget) {
+  start();
+  calibrate();
+  // A budget below one step's on-time: a lamp used within the last window
+  // must first be off for a whole window.
+  LampLedgerParams params;
+  params.max_duty_cycle = 0.01;
+  params.duty_window = 600ms;
+  sequencer_.reset();  // it holds the ledger being replaced
+  ledger_ = std::make_unique<LampLedger>(dir_.path() / "hot-lamps.json", kLamps, params);
+  start();
+  bench_->warm_up();  // the scene's renderer, built on first use, is not the step's time
+  // N was on just before the dark frame, whatever the build's speed.
+  std::chrono::steady_clock::time_point north_off;
+  camera_->set_hook([&](int frame) {
+    if (frame == 1) {
+      north_off = std::chrono::steady_clock::now();
+      ledger_->record("N", north_off - 20ms, north_off);
+    }
+  });
+  const std::string id = capture();
+  camera_->set_hook({});
+  EXPECT_EQ(store_->session(id).state, kComplete);
+  std::optional<std::chrono::steady_clock::time_point> north_on;
+  for (const sim::RelaySwitch& entry : relays_->log()) {
+    if (entry.channel == channel_of("N") && entry.on && entry.time > north_off && !north_on) {
+      north_on = entry.time;
+    }
+  }
+  ASSERT_TRUE(north_on);
+  EXPECT_GE(*north_on - north_off, params.duty_window - 5ms);
+  bool reported = false;
+  for (const Event& event : events_of("progress")) {
+    const std::string step = event.data.at("step");
+    reported = reported || step.find("lamp N is cooling") != std::string::npos;
+  }
+  EXPECT_TRUE(reported) << "the status says why the capture waits";
+}
+
 }  // namespace
 }  // namespace horizon::daemon::testing

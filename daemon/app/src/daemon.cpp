@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <stop_token>
 #include <thread>
 
@@ -77,7 +78,12 @@ struct Daemon::Parts {
     const auto period = options.notifier ? options.notifier->watchdog_period() : std::nullopt;
     if (period) {
       settings.heartbeat_interval = heartbeat_interval_for(*period);
-      heartbeat = [notifier = options.notifier] { notifier->notify("WATCHDOG=1"); };
+      // Pings start with READY=1: the manager expects READY before any ping.
+      heartbeat = [this] {
+        if (ready) {
+          notify("WATCHDOG=1");
+        }
+      };
     }
     return std::make_unique<Sequencer>(
         SequencerParts{rig, *guard, *backends.camera, *store, *ledger, events, *prompts}, settings,
@@ -112,6 +118,8 @@ struct Daemon::Parts {
 
   config::RigConfig rig;
   DaemonOptions options;
+  // Before the sequencer: its heartbeat reads it until the sequencer is gone.
+  std::atomic<bool> ready{false};
   EventBus events;  // first: the guard's fault callback publishes on it
   std::unique_ptr<SessionStore> store;
   drivers::RigBackends backends;
@@ -176,6 +184,7 @@ void Daemon::start() {
   }
   spdlog::info("horizond: rig \"{}\" serving on port {}", parts_->rig.name, port());
   parts_->notify("READY=1");
+  parts_->ready = true;
   parts_->status_relay = std::jthread(
       [parts = parts_.get()](std::stop_token stop) { parts->relay_status(std::move(stop)); });
 }

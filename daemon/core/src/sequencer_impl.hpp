@@ -36,6 +36,9 @@ class JobFailure : public std::runtime_error {
   nlohmann::json checks_;
 };
 
+// Every lamp off; a guard fault on the way is logged, never thrown.
+void all_lamps_off(drivers::LampGuard& guard) noexcept;
+
 struct QueuedJob {
   JobKind kind = JobKind::Capture;
   std::string id;
@@ -93,6 +96,7 @@ class SequencerCore {
   mutable std::condition_variable_any changed_;
   SequencerStatus status_;
   bool claimed_ = false;  // from reserve() until the job has ended
+  bool ending_ = false;   // the job published job_done and is freeing the slot
   std::optional<QueuedJob> queued_;
   std::stop_source job_stop_;
   std::chrono::steady_clock::time_point last_beat_{};

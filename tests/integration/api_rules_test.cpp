@@ -45,10 +45,8 @@ TEST_F(ApiRules, MutatingRoutesNeedTheTokenOfTheTokenFile) {
   const Reply without = bench_.api().post("/calibrations", {{"name", "no-token"}});
   EXPECT_EQ(without.status, 401) << without.body;
   EXPECT_EQ(without.code(), "unauthorized") << without.body;
-  EXPECT_EQ(without.headers.count("WWW-Authenticate")
-                ? without.headers.find("WWW-Authenticate")->second.rfind("Bearer", 0)
-                : 1u,
-            0u)
+  const auto challenge = without.headers.find("WWW-Authenticate");
+  EXPECT_TRUE(challenge != without.headers.end() && challenge->second.rfind("Bearer", 0) == 0)
       << "401 without WWW-Authenticate: Bearer";
 
   const ApiClient wrong(bench_.rig().port, "not-the-token");

@@ -52,6 +52,16 @@ add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
 # The `horizon` client commands against a fake horizond on loopback (horizon/client/).
 horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
+# horizond as a process through its HTTP API on the sim bench (issue 7): the
+# tests start the built horizond and horizon, so they are built first.
+if(TARGET horizond AND TARGET horizon)
+  horizon_test_suite(horizon_integration_tests integration LABEL integration horizon_pipeline
+                     PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_imgcodecs)
+  target_compile_definitions(horizon_integration_tests PRIVATE
+    HORIZON_HORIZOND_BINARY="$<TARGET_FILE:horizond>"
+    HORIZON_HORIZON_BINARY="$<TARGET_FILE:horizon>")
+  add_dependencies(horizon_integration_tests horizond horizon)
+endif()
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)
 # `horizon hw-check`'s capture sequence and verdicts on the sim bench (horizon/tools/hw_check.hpp).

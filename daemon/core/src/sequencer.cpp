@@ -17,6 +17,25 @@ namespace {
   throw SequencerRefusal(std::string(code_name(error.code())), error.what());
 }
 
+// Reserves the one job slot, runs the store step on the caller's thread (it
+// names the job's id, or refuses) and queues the job; a refusal frees the slot.
+template <class StoreStep>
+std::string start_job(SequencerCore& core, JobKind kind, StoreStep store_step) {
+  const std::stop_token stop = core.reserve();
+  std::string id;
+  try {
+    id = store_step();
+  } catch (const StoreError& error) {
+    core.release();
+    refuse_with(error);
+  } catch (...) {
+    core.release();
+    throw;
+  }
+  core.queue({kind, id, stop});
+  return id;
+}
+
 nlohmann::json failure_json(const std::optional<Failure>& failure) {
   if (!failure) {
     return nullptr;
@@ -82,9 +101,7 @@ Sequencer::~Sequencer() {
 }
 
 std::string Sequencer::start_calibration(const std::string& name) {
-  const std::stop_token stop = impl_->reserve();
-  CalibrationInfo info;
-  try {
+  return start_job(*impl_, JobKind::Calibration, [&] {
     NewCalibration request;
     request.name = name;
     request.lamps.clear();
@@ -103,22 +120,12 @@ std::string Sequencer::start_calibration(const std::string& name) {
                         {{"inner_corners", {board.inner_cols, board.inner_rows}},
                          {"square_mm", board.square_mm},
                          {"lamp", impl_->settings.checkerboard_lamp}}}};
-    info = impl_->parts.store.create_calibration(request);
-  } catch (const StoreError& error) {
-    impl_->release();
-    refuse_with(error);
-  } catch (...) {
-    impl_->release();
-    throw;
-  }
-  impl_->queue({JobKind::Calibration, info.id, stop});
-  return info.id;
+    return impl_->parts.store.create_calibration(request).id;
+  });
 }
 
 std::string Sequencer::start_capture(const std::string& name) {
-  const std::stop_token stop = impl_->reserve();
-  SessionInfo info;
-  try {
+  return start_job(*impl_, JobKind::Capture, [&] {
     const std::optional<CalibrationInfo> calibration = impl_->parts.store.current_calibration();
     if (!calibration) {
       throw SequencerRefusal("no_calibration",
@@ -136,21 +143,12 @@ std::string Sequencer::start_capture(const std::string& name) {
     request.capture_dark = true;
     request.frame_size = calibration->frame_size;
     request.calibration_id = calibration->id;
-    info = impl_->parts.store.create_session(request);
-  } catch (const StoreError& error) {
-    impl_->release();
-    refuse_with(error);
-  } catch (...) {
-    impl_->release();
-    throw;
-  }
-  impl_->queue({JobKind::Capture, info.id, stop});
-  return info.id;
+    return impl_->parts.store.create_session(request).id;
+  });
 }
 
 std::string Sequencer::resume(const std::string& session_id) {
-  const std::stop_token stop = impl_->reserve();
-  try {
+  return start_job(*impl_, JobKind::Resume, [&] {
     const SessionInfo before = impl_->parts.store.session(session_id);
     if (before.state != kInterrupted && before.state != kFailed) {
       throw SequencerRefusal("not_resumable", "session " + session_id + " is " + before.state +
@@ -158,15 +156,8 @@ std::string Sequencer::resume(const std::string& session_id) {
                                                   "be resumed");
     }
     impl_->parts.store.resume_session(session_id);
-  } catch (const StoreError& error) {
-    impl_->release();
-    refuse_with(error);
-  } catch (...) {
-    impl_->release();
-    throw;
-  }
-  impl_->queue({JobKind::Resume, session_id, stop});
-  return session_id;
+    return session_id;
+  });
 }
 
 bool Sequencer::cancel() {

@@ -10,4 +10,8 @@ foreach(source ${HORIZON_BENCH_SOURCES})
   if(TARGET horizon_sim)
     target_link_libraries(${bench_name} PRIVATE horizon_sim)
   endif()
+  # The daemon's capture chain (sequencer, store) on the sim bench.
+  if(bench_name STREQUAL "capture_bench")
+    target_link_libraries(${bench_name} PRIVATE horizon_daemon_core horizon_daemon_store)
+  endif()
 endforeach()

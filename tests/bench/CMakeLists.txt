@@ -12,6 +12,7 @@ foreach(source ${HORIZON_BENCH_SOURCES})
   endif()
   # The daemon's capture chain (sequencer, store) on the sim bench.
   if(bench_name STREQUAL "capture_bench")
-    target_link_libraries(${bench_name} PRIVATE horizon_daemon_core horizon_daemon_store)
+    target_link_libraries(${bench_name} PRIVATE horizon_daemon_core horizon_daemon_store
+                                                spdlog::spdlog)
   endif()
 endforeach()

@@ -7,6 +7,7 @@
 // Figures and their reading: docs/performance.md.
 
 #include <benchmark/benchmark.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -21,6 +22,7 @@
 #include "frame_sizes.hpp"
 #include "horizon/pipeline/io/maps.hpp"
 #include "horizon/pipeline/io/session.hpp"
+#include "horizon/pipeline/io/sha256.hpp"
 #include "horizon/pipeline/runner.hpp"
 
 namespace {
@@ -101,6 +103,9 @@ void BM_CaptureWallOverPhysicalMinimum(benchmark::State& state) {
     state.counters["wall_s"] = wall.count();
     state.counters["minimum_s"] = minimum.count();
     state.counters["ratio"] = wall / minimum;
+    // Over the minimum plus the camera's latency per image (not the sequencer's).
+    const Seconds latency = (lamps + 1) * frames_per_image * Seconds(options.camera_latency);
+    state.counters["ratio_with_latency"] = wall / (minimum + latency);
     state.counters["lamps_wall_s"] = lamps_wall.count();
     state.counters["lamps_ratio"] = lamps_wall / lamps_minimum;
   }
@@ -142,23 +147,26 @@ CaptureEvents capture_events(const daemon::EventBus& events, std::uint64_t after
 // to_maps, write_maps (the daemon also renders and writes a relit preview).
 Seconds pipeline_alone(bench::CaptureRig& rig, const std::string& session_id) {
   const pipeline::Session session = pipeline::read_session(rig.store().session_folder(session_id));
+
+  const std::filesystem::path folder = rig.store().session_folder(session_id);
+  const std::string sha256 = pipeline::sha256_file(folder / pipeline::kSessionManifestFile);
   const std::filesystem::path out = rig.scratch() / "pipeline-alone";
   std::filesystem::remove_all(out);
   const Clock::time_point start = Clock::now();
   const pipeline::PipelineResult result = pipeline::run_pipeline(session, rig.settings().pipeline);
-  const pipeline::Maps maps = pipeline::to_maps(result, session, rig.settings().pipeline, "");
+  const pipeline::Maps maps = pipeline::to_maps(result, session, rig.settings().pipeline, sha256);
   pipeline::write_maps(out, maps);
   return Clock::now() - start;
 }
 
 // Time from the last image to the maps folder ready, against the pipeline
 // alone on the same session in the same minute. Arg: megapixels (2 or 12).
-// The camera delivers at once here: the images' timing is not measured.
+// The camera sleeps its exposure and latency and the lamps settle 200 ms, as
+// on a rig, so the store's PNG writes overlap the next images as they would
+// there (a camera delivering at once would pile every write up at the end).
 void BM_LastImageToMaps(benchmark::State& state) {
   bench::CaptureRigOptions options;
   options.size = bench::frame_size(state.range(0));
-  options.settle = std::chrono::milliseconds(5);
-  options.camera_sleeps = false;
   bench::CaptureRig& rig = calibrated_rig("maps/" + std::to_string(state.range(0)), options);
   for (auto _ : state) {
     const std::uint64_t after = rig.events().last_sequence();
@@ -170,8 +178,11 @@ void BM_LastImageToMaps(benchmark::State& state) {
     state.SetIterationTime(daemon.count());
     state.counters["daemon_s"] = daemon.count();
     state.counters["stored_to_maps_s"] = stored.count();
+    state.counters["write_backlog_s"] =
+        Seconds(events.images_stored - events.last_image_taken).count();
     state.counters["pipeline_alone_s"] = alone.count();
     state.counters["ratio"] = daemon / alone;
+    state.counters["ratio_stored"] = stored / alone;
   }
 }
 
@@ -190,4 +201,14 @@ BENCHMARK(BM_LastImageToMaps)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // The lamp guard logs every switch; the figures are what is wanted here.
+  spdlog::set_level(spdlog::level::warn);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

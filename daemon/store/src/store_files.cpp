@@ -86,7 +86,10 @@ void with_write_errors(const std::string& what, const std::function<void()>& wri
 
 Bytes encode_png(const cv::Mat& image) {
   Bytes bytes;
-  const std::vector<int> settings{cv::IMWRITE_PNG_COMPRESSION, 6};
+  // zlib level 1: a 2 MP 16-bit camera frame encodes in 0.24 s instead of
+  // 1.16 s at level 6 for 4 % more bytes (sensor noise does not compress),
+  // so storing keeps up with the camera (docs/performance.md).
+  const std::vector<int> settings{cv::IMWRITE_PNG_COMPRESSION, 1};
   if (!cv::imencode(".png", image, bytes, settings))
     throw StoreError(StoreErrorCode::ImageRejected, "OpenCV could not encode the image as PNG");
   return bytes;

@@ -175,7 +175,10 @@ std::optional<cv::Mat> read_image_file(const fs::path& folder, const ImageFileSp
 
 std::vector<unsigned char> encode_png(const cv::Mat& image) {
   std::vector<unsigned char> bytes;
-  const std::vector<int> settings{cv::IMWRITE_PNG_COMPRESSION, 6};
+  // zlib level 1: a 2 MP 16-bit camera frame encodes in 0.24 s instead of
+  // 1.16 s at level 6 for 4 % more bytes (sensor noise does not compress),
+  // so storing keeps up with the camera (docs/performance.md).
+  const std::vector<int> settings{cv::IMWRITE_PNG_COMPRESSION, 1};
   if (!cv::imencode(".png", image, bytes, settings))
     throw std::runtime_error("OpenCV could not encode a PNG image");
   return bytes;

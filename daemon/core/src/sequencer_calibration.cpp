@@ -54,6 +54,12 @@ void run_calibration(JobContext& job) {
   job.throw_if_cancelled();
   job.store().complete_calibration(job.id(), checks);
   job.store().set_current_calibration(job.id());
+  KeptCalibration& kept = job.calibration_images().emplace();
+  kept.id = job.id();
+  for (const auto& [lamp, image] : set.white) {
+    kept.white.emplace(lamp, image.image);
+  }
+  kept.checkerboard = board.image;
 }
 
 }  // namespace horizon::daemon

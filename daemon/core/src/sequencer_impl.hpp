@@ -9,7 +9,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <stop_token>
 #include <string>
@@ -55,6 +57,15 @@ struct JobProgress {
   double fraction = 0.0;
 };
 
+// The decoded images of the current calibration, kept by the worker so a
+// capture does not read and decode them again from the session folder (they
+// are the same files, linked or copied there).
+struct KeptCalibration {
+  std::string id;
+  std::map<std::string, cv::Mat> white;  // by lamp
+  cv::Mat checkerboard;
+};
+
 // Sequencer::Impl, under a name the jobs' files can use (Impl is private).
 class SequencerCore {
  public:
@@ -84,6 +95,8 @@ class SequencerCore {
   SequencerSettings settings;
   TargetPlacer placer;
   std::function<void()> heartbeat;
+  // Only the worker thread touches it.
+  std::optional<KeptCalibration> calibration_images;
 
  private:
   void run_job(const QueuedJob& job);

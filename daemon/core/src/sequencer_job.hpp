@@ -45,6 +45,7 @@ class JobContext {
   // The pipeline's progress callback: a stage and its fraction of the pipeline.
   void pipeline_progress(const std::string& stage, double fraction);
   void warn(const std::string& message) { impl_.warn(message); }
+  std::optional<KeptCalibration>& calibration_images() { return impl_.calibration_images; }
   // The lamp being captured ("" between lamps), for the fault event.
   const std::string& lamp() const { return lamp_; }
 

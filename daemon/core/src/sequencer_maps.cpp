@@ -44,6 +44,35 @@ cv::Mat read_stored(const fs::path& folder, const pipeline::ImageRef& ref) {
   return image;
 }
 
+// The calibration's white references and checkerboard: kept in memory since
+// the calibration (or the first capture after a restart), else read back from
+// the session folder and kept for the next capture.
+void calibration_images_of(JobContext& job, pipeline::Session& session) {
+  const std::string calibration_id = job.store().session(job.id()).calibration_id;
+  std::optional<KeptCalibration>& kept = job.calibration_images();
+  const pipeline::SessionManifest& manifest = session.manifest;
+  const auto& board = manifest.geometry.checkerboard;
+  if (!kept || kept->id != calibration_id || calibration_id.empty() ||
+      kept->white.size() != manifest.white.size() || kept->checkerboard.empty() != !board) {
+    kept.reset();
+    KeptCalibration read;
+    read.id = calibration_id;
+    for (const auto& [lamp, ref] : manifest.white) {
+      read.white[lamp] = read_stored(session.folder, ref);
+    }
+    if (board) {
+      read.checkerboard = read_stored(session.folder, {board->image, board->sha256});
+    }
+    kept = std::move(read);
+  }
+  // cv::Mat shares its pixels: nothing is copied, and the pipeline only reads them.
+  session.images.white = kept->white;
+  session.images.checkerboard = kept->checkerboard;
+  if (calibration_id.empty()) {
+    kept.reset();  // a session without a calibration id: nothing to key the images by
+  }
+}
+
 // The session as the pipeline takes it: what this job captured from memory,
 // the rest (the calibration's images, earlier targets) from the folder.
 pipeline::Session session_of(JobContext& job, CapturedSet captured) {
@@ -52,13 +81,7 @@ pipeline::Session session_of(JobContext& job, CapturedSet captured) {
   session.manifest = job.store().session_manifest(job.id());
   const pipeline::SessionManifest& manifest = session.manifest;
   pipeline::SessionImages& images = session.images;
-  for (const auto& [lamp, ref] : manifest.white) {
-    images.white[lamp] = read_stored(session.folder, ref);
-  }
-  if (manifest.geometry.checkerboard) {
-    const pipeline::CheckerboardGeometry& board = *manifest.geometry.checkerboard;
-    images.checkerboard = read_stored(session.folder, {board.image, board.sha256});
-  }
+  calibration_images_of(job, session);
   for (const auto& [lamp, ref] : manifest.target) {
     const auto in_memory = captured.target.find(lamp);
     images.target[lamp] = in_memory != captured.target.end() ? std::move(in_memory->second)

@@ -5,6 +5,18 @@ include(GoogleTest)
 set(HORIZON_QUALITY_WIDTH 1600 CACHE STRING "width of the quality tests' images")
 set(HORIZON_QUALITY_HEIGHT 1200 CACHE STRING "height of the quality tests' images")
 
+# Test files whose file-local helpers share names with a neighbour's, so they
+# are compiled on their own rather than in a unity batch.
+set(HORIZON_TESTS_OUTSIDE_UNITY
+  drivers/lamp_guard_test.cpp drivers/libcamera_camera_test.cpp
+  drivers/usb_hid_board_selection_test.cpp drivers/usb_hid_relay_bank_test.cpp
+  drivers/v4l2_camera_test.cpp drivers/v4l2_capture_test.cpp
+  pipeline/io/maps_test.cpp pipeline/io/session_errors_test.cpp pipeline/normals_test.cpp
+  pipeline/runner_test.cpp pipeline/shadow_passes_test.cpp pipeline/shadows_test.cpp
+  quality/horizon_quality_test.cpp quality/normals_quality_test.cpp)
+list(TRANSFORM HORIZON_TESTS_OUTSIDE_UNITY PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set_source_files_properties(${HORIZON_TESTS_OUTSIDE_UNITY} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 # One test executable per part: every *.cpp in tests/<dir>/ goes into it.
 #   horizon_test_suite(NAME DIR [LABEL label] LIBS...)
 function(horizon_test_suite name dir)
@@ -14,6 +26,10 @@ function(horizon_test_suite name dir)
     return()
   endif()
   add_executable(${name} ${sources})
+  # Compiled in batches (one translation unit per few test files): GoogleTest,
+  # gmock, nlohmann-json and OpenCV are parsed once per batch instead of once
+  # per file, which was most of CI's build time (docs/development.md).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   target_link_libraries(${name} PRIVATE ${SUITE_UNPARSED_ARGUMENTS} GTest::gtest GTest::gmock
                                         GTest::gtest_main horizon_warnings)
   target_compile_definitions(${name} PRIVATE

@@ -20,6 +20,15 @@ if(HORIZON_LLD)
   add_link_options(-fuse-ld=lld)
 endif()
 
+# Unity batches: a translation unit per few source files, so the heavy headers
+# (OpenCV, nlohmann-json, GoogleTest, CLI11) are parsed once per batch. Most of
+# CI's time went to building (docs/development.md). -DCMAKE_UNITY_BUILD=OFF
+# builds file by file.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Dependencies)
 include(Warnings)

@@ -10,40 +10,21 @@
 #include "azimuth_bracket.hpp"
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/io/directions.hpp"
-#include "plane_jacobian.hpp"
-#include "rounding.hpp"
-#include "zeroed_mat.hpp"
+#include "horizon_sweep.hpp"
 
 namespace horizon::pipeline {
 namespace {
 
 constexpr int kDirections = 8;
 constexpr double kDegrees = 180.0 / CV_PI;
-// Horizons below one degree are not kept (tan 1 degree): no bench lamp or
-// useful relighting light is that low, and forgetting the ridges that far
-// behind keeps the sweep's work to the pixels near them.
-constexpr float kLowestTangent = 0.0174551F;
 
 int wrap(int k) {
   return ((k % kDirections) + kDirections) % kDirections;
 }
 
-struct Ridge {
-  cv::Vec2f point;
-  float height;
-};
-
-// Ridge pixels by index (row * cols + col): ridges are sparse, so their
-// heights and points are kept per pixel without full-image maps.
-using RidgeAt = std::unordered_map<int, Ridge>;
-
-// What the walk meets at a pixel, for one direction.
-struct Events {
-  cv::Mat valid;     // CV_8UC1: a ridge of the direction's own lamp
-  RidgeAt ridges;    // at the valid pixels: the height, combined with the
-                     // neighbours' ridges, and the occluding point
-  cv::Mat opposing;  // CV_8UC1: a ridge of an opposing lamp, which stops the walk
-};
+using detail::DirectionEvents;
+using detail::RidgeAt;
+using Ridge = detail::SweepRidge;
 
 std::vector<cv::Point> ridge_pixels(const cv::Mat& ridge) {
   std::vector<cv::Point> pixels;
@@ -150,126 +131,17 @@ cv::Mat opposing_ridges(int k, const std::vector<LampShadows>& shadows,
   return grown;
 }
 
-Events direction_events(int k, const std::vector<LampShadows>& shadows,
-                        const std::vector<LampRidges>& ridges, const HorizonParams& params) {
+DirectionEvents direction_events(int k, const std::vector<LampShadows>& shadows,
+                                 const std::vector<LampRidges>& ridges,
+                                 const HorizonParams& params) {
   const LampRidges& own = ridges[static_cast<size_t>(k)];
   const std::vector<cv::Point> own_pixels = ridge_pixels(own.ridge);
-  Events e;
+  DirectionEvents e;
   e.valid = own.ridge.clone();
   e.ridges = combined_ridges(k, ridges, own_pixels, params.combine_radius_px);
   thicken(e.valid, e.ridges, own_pixels);
   e.opposing = opposing_ridges(k, shadows, ridges, e.valid, params.opposing_span);
   return e;
-}
-
-// The walk's state along one line, for either rule.
-class LineState {
- public:
-  explicit LineState(HorizonParams::Rule rule) : rule_(rule) {}
-
-  void meet(const Ridge& ridge) {
-    if (rule_ == HorizonParams::Rule::first_ridge)
-      ridges_.clear();
-    // A nearer ridge at least as high hides every farther, lower one for good.
-    while (!ridges_.empty() && ridges_.back().height <= ridge.height)
-      ridges_.pop_back();
-    ridges_.push_back(ridge);
-  }
-  void stop() { ridges_.clear(); }
-  bool empty() const { return ridges_.empty(); }
-
-  // `toward` is the world direction of the walk; a ridge point behind the
-  // pixel (the grown ridge pixels on the lamp's side) does not shadow it.
-  // A ridge whose horizon has fallen below kLowest is forgotten, which keeps
-  // the per-pixel work to the few ridges that still matter.
-  // `here` is the pixel's world position in float, as world_positions gives it.
-  float elevation_deg(const cv::Vec2f& here, cv::Point2d toward) {
-    float best = 0.0F;
-    for (size_t i = 0; i < ridges_.size();) {
-      const Ridge& r = ridges_[i];
-      const float dx = r.point[0] - here[0];
-      const float dy = r.point[1] - here[1];
-      const float d = std::sqrt(dx * dx + dy * dy);
-      if (r.height < kLowestTangent * d) {
-        ridges_.erase(ridges_.begin() + static_cast<std::ptrdiff_t>(i));
-        continue;
-      }
-      if (dx * toward.x + dy * toward.y > 0.0)
-        best = std::max(best, std::atan2(r.height, d));
-      ++i;
-    }
-    return best * static_cast<float>(kDegrees);
-  }
-
- private:
-  HorizonParams::Rule rule_;
-  std::vector<Ridge> ridges_;  // farthest first
-};
-
-// Pixel step along the world direction of `azimuth` (its larger component 1),
-// through the homography's Jacobian at the image centre.
-cv::Point2d pixel_step(const cv::Matx33d& px_to_mm, cv::Size size, double azimuth_deg) {
-  const double a = azimuth_deg / kDegrees;
-  const cv::Vec2d v =
-      detail::centre_jacobian(px_to_mm, size).inv() * cv::Vec2d(std::sin(a), std::cos(a));
-  const double major = std::max(std::abs(v[0]), std::abs(v[1]));
-  return {v[0] / major, v[1] / major};
-}
-
-// One horizon map by sweeps: every line parallel to the direction is walked
-// from the lamp's side of the image away from it, so the nearest ridge toward
-// the lamp is always the last one met.
-cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, const cv::Mat& world_mm,
-              double azimuth_deg, HorizonParams::Rule rule) {
-  const cv::Point2d toward = pixel_step(px_to_mm, e.valid.size(), azimuth_deg);
-  const cv::Point2d world(std::sin(azimuth_deg / kDegrees), std::cos(azimuth_deg / kDegrees));
-  const cv::Size size = e.valid.size();
-  // Written only where a ridge is in reach.
-  cv::Mat out = detail::zeroed_mat(size, CV_32FC1);
-  const bool along_cols = std::abs(toward.x) >= std::abs(toward.y);
-  // Walk away from the lamp: against `toward`.
-  const cv::Point2d step = -toward;
-  const int length = along_cols ? size.width : size.height;
-  const int across = along_cols ? size.height : size.width;
-  const double slope = along_cols ? step.y : step.x;  // minor-axis shift per major step
-  const int extra = static_cast<int>(std::ceil(std::abs(slope) * length));
-  const int first = slope > 0 ? -extra : 0;
-  const int lines = across + extra;
-  // Neighbouring lines are walked in step, a block at a time: along a
-  // column or a diagonal one line alone touches a new cache line at every
-  // pixel, while the block's lines share them. Each line keeps its own state,
-  // so the result is the same as one line after the other.
-  constexpr int kBlock = 32;
-  const bool forward = (along_cols ? step.x : step.y) > 0;
-  const int blocks = (lines + kBlock - 1) / kBlock;
-  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
-    std::vector<LineState> states;
-    for (int block = range.start; block < range.end; ++block) {
-      const int begin = block * kBlock;
-      const int end = std::min(lines, begin + kBlock);
-      states.assign(static_cast<size_t>(end - begin), LineState(rule));
-      for (int i = 0; i < length; ++i) {
-        const int major = forward ? i : length - 1 - i;
-        const int shift = detail::round_half_away(slope * i);
-        for (int line = begin; line < end; ++line) {
-          const int minor = first + line + shift;
-          if (minor < 0 || minor >= across)
-            continue;
-          const int col = along_cols ? major : minor;
-          const int row = along_cols ? minor : major;
-          LineState& state = states[static_cast<size_t>(line - begin)];
-          if (e.valid.at<std::uint8_t>(row, col)) {
-            state.meet(e.ridges.at(row * size.width + col));
-          } else if (e.opposing.at<std::uint8_t>(row, col)) {
-            state.stop();
-          }
-          if (!state.empty())
-            out.at<float>(row, col) = state.elevation_deg(world_mm.at<cv::Vec2f>(row, col), world);
-        }
-      }
-    }
-  });
-  return out;
 }
 
 // Makes the maps agree with what each lamp's image showed at each pixel,
@@ -357,10 +229,10 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
   cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {
     for (int k = range.start; k < range.end; ++k) {
       const StandardDirection& direction = kStandardDirections[static_cast<size_t>(k)];
-      const Events events = direction_events(k, shadows, ridges, params);
+      const DirectionEvents events = direction_events(k, shadows, ridges, params);
       maps[static_cast<size_t>(k)] = {
           direction.name, direction.azimuth_deg,
-          sweep(events, px_to_mm, world_mm, direction.azimuth_deg, params.rule), "",
+          detail::sweep_horizon(events, px_to_mm, world_mm, direction.azimuth_deg, params.rule), "",
           nlohmann::json::object()};
     }
   });

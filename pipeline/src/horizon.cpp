@@ -11,6 +11,7 @@
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 #include "horizon_sweep.hpp"
+#include "zeroed_mat.hpp"
 
 namespace horizon::pipeline {
 namespace {
@@ -96,60 +97,91 @@ void thicken(cv::Mat& mask, RidgeAt& at, const std::vector<cv::Point>& source) {
 // Opposing ridges (lamps on the far side) stop the walk, except inside the
 // region all three valid lamps left in shadow (there the surface is lower
 // than the ridges around it); grown by a 4-neighbour cross, never on a valid
-// ridge. One pass instead of a full-image temporary per mask operation.
+// ridge. Painted at the opposing lamps' ridge pixels only (ridges are
+// sparse): the same pixels as the OR of their masks, cleared where the three
+// shadows meet, dilated by the cross and cleared on the valid ridges.
 cv::Mat opposing_ridges(int k, const std::vector<LampShadows>& shadows,
-                        const std::vector<LampRidges>& ridges, const cv::Mat& valid,
-                        int opposing_span) {
+                        const std::vector<std::vector<cv::Point>>& ridge_pixels,
+                        const cv::Mat& valid, int opposing_span) {
   const cv::Size size = valid.size();
-  cv::Mat stops(size, CV_8UC1);
-  std::vector<const cv::Mat*> opposing;
-  for (int n = k + 4 - opposing_span; n <= k + 4 + opposing_span; ++n)
-    opposing.push_back(&ridges[static_cast<size_t>(wrap(n))].ridge);
+  cv::Mat grown = detail::zeroed_mat(size, CV_8UC1);
   const cv::Mat& own = shadows[static_cast<size_t>(k)].shadow;
   const cv::Mat& before = shadows[static_cast<size_t>(wrap(k - 1))].shadow;
   const cv::Mat& after = shadows[static_cast<size_t>(wrap(k + 1))].shadow;
-  for (int row = 0; row < size.height; ++row) {
-    const std::uint8_t* s0 = own.ptr<std::uint8_t>(row);
-    const std::uint8_t* s1 = before.ptr<std::uint8_t>(row);
-    const std::uint8_t* s2 = after.ptr<std::uint8_t>(row);
-    std::uint8_t* out = stops.ptr<std::uint8_t>(row);
-    for (int col = 0; col < size.width; ++col)
-      out[col] = 0;
-    for (const cv::Mat* ridge : opposing) {
-      const std::uint8_t* r = ridge->ptr<std::uint8_t>(row);
-      for (int col = 0; col < size.width; ++col)
-        out[col] |= r[col];
-    }
-    for (int col = 0; col < size.width; ++col) {
-      if ((s0[col] & s1[col] & s2[col]) != 0)
-        out[col] = 0;
+  const cv::Rect image({0, 0}, size);
+  for (int n = k + 4 - opposing_span; n <= k + 4 + opposing_span; ++n) {
+    for (const cv::Point& p : ridge_pixels[static_cast<size_t>(wrap(n))]) {
+      if ((own.at<std::uint8_t>(p) & before.at<std::uint8_t>(p) & after.at<std::uint8_t>(p)) != 0)
+        continue;
+      for (const cv::Point d : {cv::Point(0, 0), cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1),
+                                cv::Point(0, -1)}) {
+        const cv::Point q = p + d;
+        if (image.contains(q) && !valid.at<std::uint8_t>(q))
+          grown.at<std::uint8_t>(q) = 255;
+      }
     }
   }
-  cv::Mat grown;
-  cv::dilate(stops, grown, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
-  grown.setTo(0, valid);
   return grown;
 }
 
+// `ridge_pixels[n]`: the ridge pixels of lamp n.
 DirectionEvents direction_events(int k, const std::vector<LampShadows>& shadows,
                                  const std::vector<LampRidges>& ridges,
+                                 const std::vector<std::vector<cv::Point>>& ridge_pixels,
                                  const HorizonParams& params) {
   const LampRidges& own = ridges[static_cast<size_t>(k)];
-  const std::vector<cv::Point> own_pixels = ridge_pixels(own.ridge);
+  const std::vector<cv::Point>& own_pixels = ridge_pixels[static_cast<size_t>(k)];
   DirectionEvents e;
-  e.valid = own.ridge.clone();
+  // The own lamp's ridge, copied at its pixels only.
+  e.valid = detail::zeroed_mat(own.ridge.size(), CV_8UC1);
+  for (const cv::Point& p : own_pixels)
+    e.valid.at<std::uint8_t>(p) = own.ridge.at<std::uint8_t>(p);
   e.ridges = combined_ridges(k, ridges, own_pixels, params.combine_radius_px);
   thicken(e.valid, e.ridges, own_pixels);
-  e.opposing = opposing_ridges(k, shadows, ridges, e.valid, params.opposing_span);
+  e.opposing = opposing_ridges(k, shadows, ridge_pixels, e.valid, params.opposing_span);
   return e;
+}
+
+// A lower bound of the sine of every lamp's elevation (lamp_ray's
+// direction[2]) at every pixel, or -1. The pixel farthest from a lamp's foot
+// point is a corner of the image: the homography maps the image to a convex
+// quadrilateral when w has one sign at its four corners (w is affine in the
+// pixel, so the line at infinity does not cross the image),
+// and the distance to a point is convex. The margin covers lamp_ray's float
+// arithmetic and world_positions' float positions many times over.
+double lowest_lamp_sine(const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        cv::Size size) {
+  constexpr double kFloatMargin = 1e-4;
+  double lowest = 1.0;
+  const double sign = (px_to_mm * cv::Vec3d(0.0, 0.0, 1.0))[2] > 0.0 ? 1.0 : -1.0;
+  for (const double col : {0.0, size.width - 1.0}) {
+    for (const double row : {0.0, size.height - 1.0}) {
+      const cv::Vec3d p = px_to_mm * cv::Vec3d(col, row, 1.0);
+      if (!(sign * p[2] > 0.0))
+        return -1.0;
+      for (const cv::Vec3d& lamp : lamps_mm) {
+        const double dx = lamp[0] - p[0] / p[2];
+        const double dy = lamp[1] - p[1] / p[2];
+        const double sine = lamp[2] / std::sqrt(dx * dx + dy * dy + lamp[2] * lamp[2]);
+        if (!std::isfinite(sine))
+          return -1.0;
+        lowest = std::min(lowest, sine);
+      }
+    }
+  }
+  return lowest - kFloatMargin;
 }
 
 // Makes the maps agree with what each lamp's image showed at each pixel,
 // interpolated toward that lamp the way relighting interpolates them.
 void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
-                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Mat& world_mm,
-                        double margin_deg) {
+                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        const cv::Mat& world_mm, double margin_deg) {
   const cv::Size size = maps[0].elevation_deg.size();
+  // Below every lamp's elevation at every pixel: a lit pixel whose highest
+  // horizon (with the margin) is lower needs no lamp's ray at all.
+  const double lowest = lowest_lamp_sine(lamps_mm, px_to_mm, size);
+  const double every_lamp_above_deg = lowest > 0.0 ? std::asin(lowest) * kDegrees : -1.0;
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       std::array<float*, kDirections> h{};
@@ -169,11 +201,12 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
         cv::Vec2f p;
         double highest_sine = 0.0;
         bool prepared = false;
+        // Then only cast shadow can disagree (as without any horizon).
+        const bool lit_agrees = highest == 0.0F || highest + margin_deg < every_lamp_above_deg;
         for (int k = 0; k < kDirections; ++k) {
           const auto lamp = static_cast<size_t>(k);
           const bool cast = cast_row[lamp][col] != 0;
-          // Without any horizon only cast shadow can disagree.
-          if (!cast && highest == 0.0F)
+          if (!cast && lit_agrees)
             continue;
           const bool lit = !cast && valid_row[lamp][col] && !shadow_row[lamp][col];
           if (!cast && !lit)
@@ -225,11 +258,17 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
   std::vector<HorizonMap> maps(kDirections);
   // Every direction's sweep needs the world position of most pixels: once.
   const cv::Mat world_mm = world_positions(px_to_mm, shadows[0].shadow.size());
+  // Each lamp's ridge pixels serve its own direction and the opposing ones.
+  std::vector<std::vector<cv::Point>> pixels(kDirections);
+  cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k)
+      pixels[static_cast<size_t>(k)] = ridge_pixels(ridges[static_cast<size_t>(k)].ridge);
+  });
   // One direction per worker: each direction's events are built serially.
   cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {
     for (int k = range.start; k < range.end; ++k) {
       const StandardDirection& direction = kStandardDirections[static_cast<size_t>(k)];
-      const DirectionEvents events = direction_events(k, shadows, ridges, params);
+      const DirectionEvents events = direction_events(k, shadows, ridges, pixels, params);
       maps[static_cast<size_t>(k)] = {
           direction.name, direction.azimuth_deg,
           detail::sweep_horizon(events, px_to_mm, world_mm, direction.azimuth_deg, params.rule), "",
@@ -237,7 +276,7 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
     }
   });
   if (params.agree_with_shadows)
-    agree_with_shadows(maps, shadows, lamps_mm, world_mm, params.agreement_margin_deg);
+    agree_with_shadows(maps, shadows, lamps_mm, px_to_mm, world_mm, params.agreement_margin_deg);
   return maps;
 }
 

@@ -169,14 +169,11 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
   // worker keeps both cores busy through the parts of each that are serial
   // (region fills, histogram merges).
   clock.run("shadows", 0.6, [&] {
-    result.shadows.resize(result.corrected.size());
     // Every lamp needs each pixel's world position: computed once for all.
     const cv::Mat world_mm =
         world_positions(result.geometry.px_to_mm, result.normals.normals.size());
-    for_each_lamp(result.corrected.size(), [&](size_t k) {
-      result.shadows[k] = detect_shadows(result.corrected[k], result.normals,
-                                         result.lamp_positions_mm[k], world_mm, params.shadows);
-    });
+    result.shadows = detect_shadows(result.corrected, result.normals, result.lamp_positions_mm,
+                                    world_mm, params.shadows);
   });
   clock.run("ridges", 0.7, [&] {
     result.ridges.resize(result.shadows.size());

@@ -32,56 +32,79 @@ void row_cosines(const cv::Vec3d& lamp_mm, const cv::Vec2f* world, const cv::Vec
   }
 }
 
+// One lamp's row of the first pass; `cosines` is scratch for the row.
+void compare_row(const FirstPassLamp& lamp, const NormalMaps& maps, const cv::Mat& world_mm,
+                 const ShadowParams& params, int row, std::vector<float>& cosines,
+                 FirstPassSums& part) {
+  const int width = world_mm.cols;
+  const auto range = static_cast<float>(params.ratio_range);
+  row_cosines(lamp.lamp_mm, world_mm.ptr<cv::Vec2f>(row), maps.normals.ptr<cv::Vec3f>(row), width,
+              cosines.data());
+  const float* value = lamp.image->value.ptr<float>(row);
+  const std::uint8_t* image_ok = lamp.image->valid.ptr<std::uint8_t>(row);
+  const float* albedo = maps.albedo.ptr<float>(row);
+  const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
+  float* ratio = lamp.out->ratio.ptr<float>(row);
+  std::uint8_t* attached = lamp.out->attached.ptr<std::uint8_t>(row);
+  std::uint8_t* valid = lamp.out->valid.ptr<std::uint8_t>(row);
+  std::uint8_t* known = lamp.work->has_ratio.ptr<std::uint8_t>(row);
+  for (int col = 0; col < width; ++col) {
+    ratio[col] = 0.0F;
+    attached[col] = 0;
+    known[col] = 0;
+    // Pixels without a normal are classified by grey level (bitwise, as
+    // the masks were combined before).
+    const auto no_normal = static_cast<std::uint8_t>(image_ok[col] & ~normal_ok[col]);
+    valid[col] = no_normal;
+    part.no_normal += no_normal ? 1 : 0;
+    if (!image_ok[col] || !normal_ok[col])
+      continue;
+    const float cosine = cosines[static_cast<size_t>(col)];
+    if (cosine <= params.attached_max_cosine) {
+      attached[col] = kOn;
+      valid[col] = kOn;
+      continue;
+    }
+    const float predicted = albedo[col] * cosine;
+    ratio[col] = std::min(value[col] / predicted, range);
+    known[col] = kOn;
+    valid[col] = kOn;
+    ++part.known;
+    part.add(ratio[col]);
+  }
+}
+
+// Every lamp's counts, one worker's share.
+struct AllLampSums {
+  std::vector<FirstPassSums> lamps;
+  AllLampSums empty_like() const {
+    AllLampSums out;
+    for (const FirstPassSums& lamp : lamps)
+      out.lamps.push_back(lamp.empty_like());
+    return out;
+  }
+  void merge(const AllLampSums& other) {
+    for (size_t k = 0; k < lamps.size(); ++k)
+      lamps[k].merge(other.lamps[k]);
+  }
+};
+
 }  // namespace
 
-// Fills ratio, attached, valid and the mask of pixels whose ratio is
-// meaningful in one pass, every pixel written (no zeroing pass first), and
-// counts the ratios' histogram for their median.
-void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
-                         const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
-                         const ShadowParams& params, LampShadows& out, Work& work,
-                         FirstPassSums& sums) {
-  const cv::Size size = image.value.size();
-  const auto range = static_cast<float>(params.ratio_range);
-  parallel_rows(size.height, sums, [&](const cv::Range& rows, FirstPassSums& part) {
-    std::vector<float> cosines(static_cast<size_t>(size.width));
+void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMaps& maps,
+                         const cv::Mat& world_mm, const ShadowParams& params) {
+  AllLampSums total;
+  for (const FirstPassLamp& lamp : lamps)
+    total.lamps.push_back(lamp.sums->empty_like());
+  parallel_rows(world_mm.rows, total, [&](const cv::Range& rows, AllLampSums& part) {
+    std::vector<float> cosines(static_cast<size_t>(world_mm.cols));
     for (int row = rows.start; row < rows.end; ++row) {
-      row_cosines(lamp_mm, world_mm.ptr<cv::Vec2f>(row), maps.normals.ptr<cv::Vec3f>(row),
-                  size.width, cosines.data());
-      const float* value = image.value.ptr<float>(row);
-      const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
-      const float* albedo = maps.albedo.ptr<float>(row);
-      const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
-      float* ratio = out.ratio.ptr<float>(row);
-      std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
-      std::uint8_t* valid = out.valid.ptr<std::uint8_t>(row);
-      std::uint8_t* known = work.has_ratio.ptr<std::uint8_t>(row);
-      for (int col = 0; col < size.width; ++col) {
-        ratio[col] = 0.0F;
-        attached[col] = 0;
-        known[col] = 0;
-        // Pixels without a normal are classified by grey level (bitwise, as
-        // the masks were combined before).
-        const auto no_normal = static_cast<std::uint8_t>(image_ok[col] & ~normal_ok[col]);
-        valid[col] = no_normal;
-        part.no_normal += no_normal ? 1 : 0;
-        if (!image_ok[col] || !normal_ok[col])
-          continue;
-        const float cosine = cosines[static_cast<size_t>(col)];
-        if (cosine <= params.attached_max_cosine) {
-          attached[col] = kOn;
-          valid[col] = kOn;
-          continue;
-        }
-        const float predicted = albedo[col] * cosine;
-        ratio[col] = std::min(value[col] / predicted, range);
-        known[col] = kOn;
-        valid[col] = kOn;
-        ++part.known;
-        part.add(ratio[col]);
-      }
+      for (size_t k = 0; k < lamps.size(); ++k)
+        compare_row(lamps[k], maps, world_mm, params, row, cosines, part.lamps[k]);
     }
   });
+  for (size_t k = 0; k < lamps.size(); ++k)
+    lamps[k].sums->merge(total.lamps[k]);
 }
 
 }  // namespace horizon::pipeline::detail

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <mutex>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/shadows.hpp"
@@ -95,12 +96,23 @@ struct Work {
   }
 };
 
+// One lamp's part of the first pass: its image, its outputs (allocated at
+// the image's size) and its counts.
+struct FirstPassLamp {
+  const CorrectedImage* image = nullptr;
+  cv::Vec3d lamp_mm;
+  LampShadows* out = nullptr;
+  Work* work = nullptr;
+  FirstPassSums* sums = nullptr;
+};
+
 // Fills ratio, attached, valid and the mask of pixels whose ratio is
 // meaningful in one pass, every pixel written (no zeroing pass first), and
-// counts the ratios' histogram for their median.
-void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
-                         const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
-                         const ShadowParams& params, LampShadows& out, Work& work,
-                         FirstPassSums& sums);
+// counts the ratios' histogram for their median. With several lamps, each
+// row is done for every lamp before the next row: the normals, albedo and
+// world positions the lamps share are read from memory once instead of once
+// per lamp (the pass is bound by memory traffic, not arithmetic).
+void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMaps& maps,
+                         const cv::Mat& world_mm, const ShadowParams& params);
 
 }  // namespace horizon::pipeline::detail

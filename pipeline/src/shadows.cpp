@@ -22,7 +22,6 @@ constexpr std::uint8_t kOn = 255;
 using detail::FirstPassSums;
 using detail::kMedianBins;
 using detail::parallel_rows;
-using detail::predict_and_compare;
 using detail::Work;
 
 // The median of a histogram's values over [0, top) (bin centres, to
@@ -191,6 +190,60 @@ void drop_small_regions(cv::Mat& cast, int min_area) {
   detail::paint_regions(regions, value, cast);
 }
 
+// Checks the inputs of one lamp's detection.
+void check_shadow_inputs(const CorrectedImage& image, const NormalMaps& maps,
+                         const cv::Mat& world_mm) {
+  const cv::Size size = image.value.size();
+  if (world_mm.size() != size || world_mm.type() != CV_32FC2)
+    throw std::invalid_argument("shadow detection needs a CV_32FC2 world position per pixel");
+  if (maps.normals.size() != size || maps.albedo.size() != size || maps.valid.size() != size) {
+    throw std::invalid_argument("shadow detection needs normal maps the size of the image");
+  }
+}
+
+// One lamp's detection: its first pass's outputs, work and counts.
+struct LampDetection {
+  LampDetection(const CorrectedImage& image, const NormalMaps& maps, const cv::Vec3d& lamp_mm,
+                const cv::Mat& world_mm, const ShadowParams& params)
+      : first(params.ratio_range) {
+    const cv::Size size = image.value.size();
+    // Every pixel of these is written by the first pass.
+    out.ratio.create(size, CV_32FC1);
+    out.attached.create(size, CV_8UC1);
+    out.valid.create(size, CV_8UC1);
+    out.cast.create(size, CV_8UC1);
+    work.has_ratio.create(size, CV_8UC1);
+    work.world_mm = &world_mm;
+    work.maps = &maps;
+    work.lamp_mm = lamp_mm;
+  }
+  detail::FirstPassLamp first_pass(const CorrectedImage& image) {
+    return {&image, work.lamp_mm, &out, &work, &first};
+  }
+  LampShadows out;
+  Work work;
+  FirstPassSums first;
+};
+
+// Everything after the first pass: the thresholds, the cast candidates and
+// the small regions dropped.
+void finish_detection(const CorrectedImage& image, const NormalMaps& maps,
+                      const ShadowParams& params, LampDetection& d) {
+  LampShadows& out = d.out;
+  d.first.finish();
+  const double ratio_top = ratio_histogram_top(d.work, d.first, params.ratio_histogram, out.ratio);
+  const detail::UniformHistogram ratios = measure_levels(d.work, d.first, params, ratio_top, out);
+  choose_ratio_threshold(d.first, ratios, ratio_top, params, out);
+
+  // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
+  // anyway) the paper's grey-level threshold decides.
+  if (d.first.no_normal > 0)
+    out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
+  mark_cast_candidates(image, maps, d.work, params, out);
+  drop_small_regions(out.cast, params.min_cast_area_px);
+  out.shadow = out.cast | out.attached;
+}
+
 }  // namespace
 
 LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
@@ -203,37 +256,40 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
 LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
                            const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
                            const ShadowParams& params) {
-  const cv::Size size = image.value.size();
-  if (world_mm.size() != size || world_mm.type() != CV_32FC2)
-    throw std::invalid_argument("shadow detection needs a CV_32FC2 world position per pixel");
-  if (maps.normals.size() != size || maps.albedo.size() != size || maps.valid.size() != size) {
-    throw std::invalid_argument("shadow detection needs normal maps the size of the image");
-  }
-  LampShadows out;
-  // Every pixel of these is written by the passes below.
-  out.ratio.create(size, CV_32FC1);
-  out.attached.create(size, CV_8UC1);
-  out.valid.create(size, CV_8UC1);
-  out.cast.create(size, CV_8UC1);
-  Work work;
-  work.has_ratio.create(size, CV_8UC1);
-  work.world_mm = &world_mm;
-  work.maps = &maps;
-  work.lamp_mm = lamp_mm;
-  FirstPassSums first(params.ratio_range);
-  predict_and_compare(image, maps, lamp_mm, world_mm, params, out, work, first);
-  first.finish();
-  const double ratio_top = ratio_histogram_top(work, first, params.ratio_histogram, out.ratio);
-  const detail::UniformHistogram ratios = measure_levels(work, first, params, ratio_top, out);
-  choose_ratio_threshold(first, ratios, ratio_top, params, out);
+  check_shadow_inputs(image, maps, world_mm);
+  LampDetection d(image, maps, lamp_mm, world_mm, params);
+  detail::predict_and_compare({d.first_pass(image)}, maps, world_mm, params);
+  finish_detection(image, maps, params, d);
+  return std::move(d.out);
+}
 
-  // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
-  // anyway) the paper's grey-level threshold decides.
-  if (first.no_normal > 0)
-    out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
-  mark_cast_candidates(image, maps, work, params, out);
-  drop_small_regions(out.cast, params.min_cast_area_px);
-  out.shadow = out.cast | out.attached;
+std::vector<LampShadows> detect_shadows(const std::vector<CorrectedImage>& images,
+                                        const NormalMaps& maps,
+                                        const std::vector<cv::Vec3d>& lamps_mm,
+                                        const cv::Mat& world_mm, const ShadowParams& params) {
+  if (images.size() != lamps_mm.size())
+    throw std::invalid_argument("shadow detection needs one lamp position per image");
+  std::vector<LampDetection> detections;
+  detections.reserve(images.size());
+  std::vector<detail::FirstPassLamp> first;
+  for (size_t k = 0; k < images.size(); ++k) {
+    check_shadow_inputs(images[k], maps, world_mm);
+    detections.emplace_back(images[k], maps, lamps_mm[k], world_mm, params);
+    first.push_back(detections.back().first_pass(images[k]));
+  }
+  detail::predict_and_compare(first, maps, world_mm, params);
+  // The rest lamp by lamp, one per worker: its serial parts (histogram
+  // merges, region labelling) keep both cores busy that way.
+  cv::parallel_for_(cv::Range(0, static_cast<int>(images.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const auto lamp = static_cast<size_t>(k);
+      finish_detection(images[lamp], maps, params, detections[lamp]);
+    }
+  });
+  std::vector<LampShadows> out;
+  out.reserve(images.size());
+  for (LampDetection& d : detections)
+    out.push_back(std::move(d.out));
   return out;
 }
 

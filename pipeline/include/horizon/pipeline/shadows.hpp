@@ -72,4 +72,13 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& normal
                            const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
                            const ShadowParams& params = {});
 
+// Every lamp's shadows at once: `images[k]` lit by the lamp at `lamps_mm[k]`.
+// The same results as one call per lamp, with the first pass over the
+// pixels shared (each row's normals, albedo and world positions read once
+// for all lamps).
+std::vector<LampShadows> detect_shadows(const std::vector<CorrectedImage>& images,
+                                        const NormalMaps& normals,
+                                        const std::vector<cv::Vec3d>& lamps_mm,
+                                        const cv::Mat& world_mm, const ShadowParams& params = {});
+
 }  // namespace horizon::pipeline

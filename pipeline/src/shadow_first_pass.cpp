@@ -47,11 +47,9 @@ void compare_row(const FirstPassLamp& lamp, const NormalMaps& maps, const cv::Ma
   float* ratio = lamp.out->ratio.ptr<float>(row);
   std::uint8_t* attached = lamp.out->attached.ptr<std::uint8_t>(row);
   std::uint8_t* valid = lamp.out->valid.ptr<std::uint8_t>(row);
-  std::uint8_t* known = lamp.work->has_ratio.ptr<std::uint8_t>(row);
   for (int col = 0; col < width; ++col) {
     ratio[col] = 0.0F;
     attached[col] = 0;
-    known[col] = 0;
     // Pixels without a normal are classified by grey level (bitwise, as
     // the masks were combined before).
     const auto no_normal = static_cast<std::uint8_t>(image_ok[col] & ~normal_ok[col]);
@@ -67,7 +65,6 @@ void compare_row(const FirstPassLamp& lamp, const NormalMaps& maps, const cv::Ma
     }
     const float predicted = albedo[col] * cosine;
     ratio[col] = std::min(value[col] / predicted, range);
-    known[col] = kOn;
     valid[col] = kOn;
     ++part.known;
     part.add(ratio[col]);
@@ -97,10 +94,17 @@ void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMa
   for (const FirstPassLamp& lamp : lamps)
     total.lamps.push_back(lamp.sums->empty_like());
   parallel_rows(world_mm.rows, total, [&](const cv::Range& rows, AllLampSums& part) {
+    // A few rows at a time, lamp after lamp: the rows' shared inputs stay in
+    // the L2 cache for every lamp, while each lamp's histograms stay in L1
+    // for several rows.
+    constexpr int kRowsPerBlock = 4;
     std::vector<float> cosines(static_cast<size_t>(world_mm.cols));
-    for (int row = rows.start; row < rows.end; ++row) {
-      for (size_t k = 0; k < lamps.size(); ++k)
-        compare_row(lamps[k], maps, world_mm, params, row, cosines, part.lamps[k]);
+    for (int block = rows.start; block < rows.end; block += kRowsPerBlock) {
+      const int block_end = std::min(rows.end, block + kRowsPerBlock);
+      for (size_t k = 0; k < lamps.size(); ++k) {
+        for (int row = block; row < block_end; ++row)
+          compare_row(lamps[k], maps, world_mm, params, row, cosines, part.lamps[k]);
+      }
     }
   });
   for (size_t k = 0; k < lamps.size(); ++k)

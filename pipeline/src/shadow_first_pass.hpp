@@ -79,16 +79,31 @@ struct FirstPassSums {
   UniformHistogram fine;
 };
 
+// The pixels of one row whose ratio is meaningful: valid in the image, with
+// a normal and not attached, exactly where the first pass computed a ratio
+// (so no full-size mask of them is written and read back).
+struct RatioKnownRow {
+  const std::uint8_t* image_ok;
+  const std::uint8_t* normal_ok;
+  const std::uint8_t* attached;
+  bool operator[](int col) const { return image_ok[col] && normal_ok[col] && !attached[col]; }
+};
+
 // What the passes after the first need besides the outputs. n . l is not
 // kept per pixel (a full-size float image, fresh memory for every lamp): the
 // later passes need it only at the few dark or grazing pixels and compute it
 // again there, the same way, so it is the same value.
 struct Work {
-  cv::Mat has_ratio;  // CV_8UC1: 255 where the ratio is meaningful
+  const CorrectedImage* image = nullptr;
+  const cv::Mat* attached = nullptr;  // the lamp's attached shadow
   const cv::Mat* world_mm = nullptr;
   const NormalMaps* maps = nullptr;
   cv::Vec3d lamp_mm;
 
+  RatioKnownRow has_ratio(int row) const {
+    return {image->valid.ptr<std::uint8_t>(row), maps->valid.ptr<std::uint8_t>(row),
+            attached->ptr<std::uint8_t>(row)};
+  }
   float cosine(int row, int col) const {
     const cv::Vec2f& world = world_mm->ptr<cv::Vec2f>(row)[col];
     const LampRay ray = lamp_ray(lamp_mm, world[0], world[1]);
@@ -102,12 +117,10 @@ struct FirstPassLamp {
   const CorrectedImage* image = nullptr;
   cv::Vec3d lamp_mm;
   LampShadows* out = nullptr;
-  Work* work = nullptr;
   FirstPassSums* sums = nullptr;
 };
 
-// Fills ratio, attached, valid and the mask of pixels whose ratio is
-// meaningful in one pass, every pixel written (no zeroing pass first), and
+// Fills ratio, attached and valid in one pass, every pixel written (no zeroing pass first), and
 // counts the ratios' histogram for their median. With several lamps, each
 // row is done for every lamp before the next row: the normals, albedo and
 // world positions the lamps share are read from memory once instead of once

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -70,7 +71,7 @@ double ratio_histogram_top(const Work& work, const FirstPassSums& first,
   detail::UniformHistogram fine(detail::kFineBins, fine_top);
   for (int row = 0; row < ratio.rows; ++row) {
     const float* r = ratio.ptr<float>(row);
-    const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+    const detail::RatioKnownRow ok = work.has_ratio(row);
     for (int col = 0; col < ratio.cols; ++col) {
       if (ok[col])
         fine.add(r[col]);
@@ -99,7 +100,7 @@ detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& f
   parallel_rows(out.ratio.rows, sums, [&](const cv::Range& rows, AmbientSums& part) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+      const detail::RatioKnownRow ok = work.has_ratio(row);
       for (int col = 0; col < out.ratio.cols; ++col) {
         if (!ok[col])
           continue;
@@ -154,7 +155,7 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
   cv::parallel_for_(cv::Range(0, out.ratio.rows), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+      const detail::RatioKnownRow ok = work.has_ratio(row);
       const float* value = image.value.ptr<float>(row);
       const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
       const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
@@ -199,9 +200,12 @@ void check_shadow_inputs(const CorrectedImage& image, const NormalMaps& maps,
   if (maps.normals.size() != size || maps.albedo.size() != size || maps.valid.size() != size) {
     throw std::invalid_argument("shadow detection needs normal maps the size of the image");
   }
+  if (static_cast<double>(image.value.total()) > detail::kMaxHistogramValues)
+    throw std::invalid_argument("shadow detection takes images of up to 2^32 - 1 pixels");
 }
 
-// One lamp's detection: its first pass's outputs, work and counts.
+// One lamp's detection: its first pass's outputs, work and counts. Its work
+// points into it, so it stays where it was made.
 struct LampDetection {
   LampDetection(const CorrectedImage& image, const NormalMaps& maps, const cv::Vec3d& lamp_mm,
                 const cv::Mat& world_mm, const ShadowParams& params)
@@ -212,13 +216,16 @@ struct LampDetection {
     out.attached.create(size, CV_8UC1);
     out.valid.create(size, CV_8UC1);
     out.cast.create(size, CV_8UC1);
-    work.has_ratio.create(size, CV_8UC1);
+    work.image = &image;
+    work.attached = &out.attached;
     work.world_mm = &world_mm;
     work.maps = &maps;
     work.lamp_mm = lamp_mm;
   }
+  LampDetection(const LampDetection&) = delete;
+  LampDetection& operator=(const LampDetection&) = delete;
   detail::FirstPassLamp first_pass(const CorrectedImage& image) {
-    return {&image, work.lamp_mm, &out, &work, &first};
+    return {&image, work.lamp_mm, &out, &first};
   }
   LampShadows out;
   Work work;
@@ -269,8 +276,7 @@ std::vector<LampShadows> detect_shadows(const std::vector<CorrectedImage>& image
                                         const cv::Mat& world_mm, const ShadowParams& params) {
   if (images.size() != lamps_mm.size())
     throw std::invalid_argument("shadow detection needs one lamp position per image");
-  std::vector<LampDetection> detections;
-  detections.reserve(images.size());
+  std::deque<LampDetection> detections;  // never moved once made
   std::vector<detail::FirstPassLamp> first;
   for (size_t k = 0; k < images.size(); ++k) {
     check_shadow_inputs(images[k], maps, world_mm);

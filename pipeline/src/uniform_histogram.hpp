@@ -3,6 +3,8 @@
 // Histograms of float values in uniform bins over [0, top), binned exactly as
 // cv::calcHist bins them (the results must not change with it), but filled in
 // the passes that compute the values instead of one calcHist pass each.
+// Counts are 32-bit, so an 8192-bin histogram (32 KB) stays in the L1 cache
+// while a pass fills it: at most kMaxHistogramValues values per histogram.
 
 #include <algorithm>
 #include <cstdint>
@@ -10,6 +12,8 @@
 #include <vector>
 
 namespace horizon::pipeline::detail {
+
+inline constexpr double kMaxHistogramValues = 4294967295.0;
 
 class UniformHistogram {
  public:
@@ -52,13 +56,13 @@ class UniformHistogram {
   std::int64_t operator[](int i) const { return counts_[static_cast<size_t>(i)]; }
   std::int64_t total() const {
     std::int64_t sum = 0;
-    for (const std::int64_t c : counts_)
+    for (const std::uint32_t c : counts_)
       sum += c;
     return sum;
   }
 
  private:
-  std::vector<std::int64_t> counts_;
+  std::vector<std::uint32_t> counts_;
   double top_;
   double scale_;
 };

@@ -86,7 +86,10 @@ struct RatioKnownRow {
   const std::uint8_t* image_ok;
   const std::uint8_t* normal_ok;
   const std::uint8_t* attached;
-  bool operator[](int col) const { return image_ok[col] && normal_ok[col] && !attached[col]; }
+  // Without branches (the three bytes are loaded anyway).
+  bool operator[](int col) const {
+    return (image_ok[col] != 0) & (normal_ok[col] != 0) & (attached[col] == 0);
+  }
 };
 
 // What the passes after the first need besides the outputs. n . l is not

@@ -55,7 +55,7 @@ struct AmbientSums {
   double top;
   double ratios_top;
   detail::UniformHistogram values;
-  detail::UniformHistogram ratios;
+  detail::InterleavedHistogram ratios;
 };
 
 // The top of the ratio threshold's histogram (histogram_threshold's
@@ -105,7 +105,7 @@ detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& f
         if (!ok[col])
           continue;
         if (count_ratios)
-          part.ratios.add(r[col]);
+          part.ratios.add(r[col], col);
         if (!(r[col] < dark))
           continue;
         const float c = work.cosine(row, col);
@@ -116,7 +116,7 @@ detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& f
   });
   out.ambient = histogram_median(sums.values, out.lit_level,
                                  std::max(1.0, params.min_shadow_fraction * known));
-  return sums.ratios;
+  return sums.ratios.merged();
 }
 
 // The paper's histogram minimisation on the ratio when it finds a clear,

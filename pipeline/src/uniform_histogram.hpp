@@ -67,4 +67,31 @@ class UniformHistogram {
   double scale_;
 };
 
+// Neighbouring pixels' values often fall into the same bin of a coarse
+// histogram, and then each increment waits for the one before it (a store,
+// then a load of the same count). Counted in turn into four copies, merged
+// at the end, consecutive increments overlap; the counts are the same.
+class InterleavedHistogram {
+ public:
+  InterleavedHistogram(int bins, double top) : lanes_(kLanes, UniformHistogram(bins, top)) {}
+
+  // `turn`: any integer that changes from one value to the next (a column).
+  void add(float value, int turn) { lanes_[static_cast<size_t>(turn & (kLanes - 1))].add(value); }
+  void merge(const InterleavedHistogram& other) {
+    for (size_t i = 0; i < lanes_.size(); ++i)
+      lanes_[i].merge(other.lanes_[i]);
+  }
+  UniformHistogram merged() const {
+    UniformHistogram out = lanes_[0];
+    for (size_t i = 1; i < lanes_.size(); ++i)
+      out.merge(lanes_[i]);
+    return out;
+  }
+  int bins() const { return lanes_[0].bins(); }
+
+ private:
+  static constexpr int kLanes = 4;  // a power of two
+  std::vector<UniformHistogram> lanes_;
+};
+
 }  // namespace horizon::pipeline::detail

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace horizon::pipeline::detail {
@@ -32,40 +33,72 @@ void row_cosines(const cv::Vec3d& lamp_mm, const cv::Vec2f* world, const cv::Vec
   }
 }
 
-// One lamp's row of the first pass; `cosines` is scratch for the row.
-void compare_row(const FirstPassLamp& lamp, const NormalMaps& maps, const cv::Mat& world_mm,
-                 const ShadowParams& params, int row, std::vector<float>& cosines,
-                 FirstPassSums& part) {
-  const int width = world_mm.cols;
-  const auto range = static_cast<float>(params.ratio_range);
-  row_cosines(lamp.lamp_mm, world_mm.ptr<cv::Vec2f>(row), maps.normals.ptr<cv::Vec3f>(row), width,
-              cosines.data());
-  const float* value = lamp.image->value.ptr<float>(row);
-  const std::uint8_t* image_ok = lamp.image->valid.ptr<std::uint8_t>(row);
-  const float* albedo = maps.albedo.ptr<float>(row);
-  const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
-  float* ratio = lamp.out->ratio.ptr<float>(row);
-  std::uint8_t* attached = lamp.out->attached.ptr<std::uint8_t>(row);
-  std::uint8_t* valid = lamp.out->valid.ptr<std::uint8_t>(row);
+// Scratch rows of one worker.
+struct RowScratch {
+  explicit RowScratch(int width)
+      : cosines(static_cast<size_t>(width)), known(static_cast<size_t>(width)) {}
+  std::vector<float> cosines;
+  std::vector<std::uint8_t> known;  // 1 where the pixel got a ratio
+};
+
+// The largest float f with f <= t, so that `c <= f` is `c <= t` for every
+// float c (compared in double, as the test was written).
+float float_at_or_below(double t) {
+  float f = static_cast<float>(t);
+  if (static_cast<double>(f) > t)
+    f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// The outputs of one row, in a loop without branches that the compiler
+// vectorises (its arrays never overlap: __restrict says so). Ratios are
+// computed everywhere and kept where they mean something: dividing by a
+// meaningless prediction gives at most an infinity or a NaN that is not kept.
+// Returns the number of valid pixels without a normal.
+int compare_pixels(int width, const float* __restrict cosine, const float* __restrict value,
+                   const std::uint8_t* __restrict image_ok, const float* __restrict albedo,
+                   const std::uint8_t* __restrict normal_ok, float* __restrict ratio,
+                   std::uint8_t* __restrict attached, std::uint8_t* __restrict valid,
+                   std::uint8_t* __restrict known, float attached_max, float range) {
+  int no_normal_count = 0;
   for (int col = 0; col < width; ++col) {
-    ratio[col] = 0.0F;
-    attached[col] = 0;
+    const std::uint8_t ok = (image_ok[col] != 0) & (normal_ok[col] != 0);
+    const std::uint8_t is_attached = ok & (cosine[col] <= attached_max);
+    const std::uint8_t has_ratio = ok & !(cosine[col] <= attached_max);
     // Pixels without a normal are classified by grey level (bitwise, as
     // the masks were combined before).
     const auto no_normal = static_cast<std::uint8_t>(image_ok[col] & ~normal_ok[col]);
-    valid[col] = no_normal;
-    part.no_normal += no_normal ? 1 : 0;
-    if (!image_ok[col] || !normal_ok[col])
+    no_normal_count += no_normal != 0 ? 1 : 0;
+    const float quotient = value[col] / (albedo[col] * cosine[col]);
+    // std::min(quotient, range), spelled out so it vectorises.
+    const float r = range < quotient ? range : quotient;
+    ratio[col] = has_ratio ? r : 0.0F;
+    attached[col] = static_cast<std::uint8_t>(is_attached * kOn);
+    valid[col] = ok ? kOn : no_normal;
+    known[col] = has_ratio;
+  }
+  return no_normal_count;
+}
+
+// One lamp's row of the first pass: the outputs, then the counts from a
+// second loop over the pixels that got a ratio, in pixel order.
+void compare_row(const FirstPassLamp& lamp, const NormalMaps& maps, const cv::Mat& world_mm,
+                 const ShadowParams& params, int row, RowScratch& scratch, FirstPassSums& part) {
+  const int width = world_mm.cols;
+  row_cosines(lamp.lamp_mm, world_mm.ptr<cv::Vec2f>(row), maps.normals.ptr<cv::Vec3f>(row), width,
+              scratch.cosines.data());
+  const float* ratio = lamp.out->ratio.ptr<float>(row);
+  const std::uint8_t* known = scratch.known.data();
+  part.no_normal += compare_pixels(
+      width, scratch.cosines.data(), lamp.image->value.ptr<float>(row),
+      lamp.image->valid.ptr<std::uint8_t>(row), maps.albedo.ptr<float>(row),
+      maps.valid.ptr<std::uint8_t>(row), lamp.out->ratio.ptr<float>(row),
+      lamp.out->attached.ptr<std::uint8_t>(row), lamp.out->valid.ptr<std::uint8_t>(row),
+      scratch.known.data(), float_at_or_below(params.attached_max_cosine),
+      static_cast<float>(params.ratio_range));
+  for (int col = 0; col < width; ++col) {
+    if (!known[col])
       continue;
-    const float cosine = cosines[static_cast<size_t>(col)];
-    if (cosine <= params.attached_max_cosine) {
-      attached[col] = kOn;
-      valid[col] = kOn;
-      continue;
-    }
-    const float predicted = albedo[col] * cosine;
-    ratio[col] = std::min(value[col] / predicted, range);
-    valid[col] = kOn;
     ++part.known;
     part.add(ratio[col]);
   }
@@ -98,12 +131,12 @@ void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMa
     // the L2 cache for every lamp, while each lamp's histograms stay in L1
     // for several rows.
     constexpr int kRowsPerBlock = 4;
-    std::vector<float> cosines(static_cast<size_t>(world_mm.cols));
+    RowScratch scratch(world_mm.cols);
     for (int block = rows.start; block < rows.end; block += kRowsPerBlock) {
       const int block_end = std::min(rows.end, block + kRowsPerBlock);
       for (size_t k = 0; k < lamps.size(); ++k) {
         for (int row = block; row < block_end; ++row)
-          compare_row(lamps[k], maps, world_mm, params, row, cosines, part.lamps[k]);
+          compare_row(lamps[k], maps, world_mm, params, row, scratch, part.lamps[k]);
       }
     }
   });

@@ -8,7 +8,7 @@
 
 #include "horizon/pipeline/geometry.hpp"
 #include "plane_jacobian.hpp"
-#include "regions.hpp"
+#include "ridge_state_map.hpp"
 #include "rounding.hpp"
 #include "zeroed_mat.hpp"
 
@@ -18,71 +18,8 @@ namespace {
 constexpr std::uint8_t kOn = 255;
 constexpr double kMarchStep = 0.5;  // pixels; finer than a pixel so corners are not skipped
 
-enum class State : std::uint8_t { unknown, lit, shadow };
-
-// Shadow regions that hold cast shadow (an attached-only region casts nothing
-// the walk could use), the lit pixels and the unknown ones, as one map.
-class StateMap {
- public:
-  // Shadow regions are the 8-connected components of the shadow mask; one
-  // without cast pixels is attached-only and lit for the walk.
-  explicit StateMap(const LampShadows& shadows) {
-    const detail::Regions regions = detail::label_regions(shadows.shadow, false);
-    std::vector<std::uint8_t> casts(regions.area.size(), 0);
-    for (int row = 0; row < shadows.cast.rows; ++row) {
-      const std::uint8_t* cast = shadows.cast.ptr<std::uint8_t>(row);
-      const int* label = regions.labels.ptr<int>(row);
-      for (int col = 0; col < shadows.cast.cols; ++col) {
-        if (cast[col])
-          casts[static_cast<std::size_t>(label[col])] = 1;
-      }
-    }
-    state_.create(shadows.shadow.size(), CV_8UC1);
-    cv::parallel_for_(cv::Range(0, state_.rows), [&](const cv::Range& rows) {
-      for (int row = rows.start; row < rows.end; ++row) {
-        const std::uint8_t* valid = shadows.valid.ptr<std::uint8_t>(row);
-        const int* label = regions.labels.ptr<int>(row);
-        auto* out = state_.ptr<std::uint8_t>(row);
-        for (int col = 0; col < state_.cols; ++col) {
-          const auto l = static_cast<std::size_t>(label[col]);
-          out[col] = l != 0 && casts[l] ? code(State::shadow)
-                                        : code(l != 0 || valid[col] ? State::lit : State::unknown);
-        }
-      }
-    });
-  }
-
-  State at(double col, double row) const {
-    const int c = detail::round_half_away(col);
-    const int r = detail::round_half_away(row);
-    if (c < 0 || r < 0 || c >= state_.cols || r >= state_.rows)
-      return State::unknown;
-    return static_cast<State>(state_.at<std::uint8_t>(r, c));
-  }
-  bool region(int col, int row) const {
-    return state_.at<std::uint8_t>(row, col) == code(State::shadow);
-  }
-  const std::uint8_t* row_states(int row) const { return state_.ptr<std::uint8_t>(row); }
-  // Whether any of the 8 neighbours of an inner or border pixel is lit.
-  bool lit_neighbour(int col, int row) const {
-    const int r0 = std::max(row - 1, 0), r1 = std::min(row + 1, state_.rows - 1);
-    const int c0 = std::max(col - 1, 0), c1 = std::min(col + 1, state_.cols - 1);
-    for (int r = r0; r <= r1; ++r) {
-      const std::uint8_t* states = state_.ptr<std::uint8_t>(r);
-      for (int c = c0; c <= c1; ++c) {
-        if (states[c] == code(State::lit))
-          return true;
-      }
-    }
-    return false;
-  }
-  cv::Size size() const { return state_.size(); }
-
- private:
-  static constexpr std::uint8_t code(State s) { return static_cast<std::uint8_t>(s); }
-
-  cv::Mat state_;
-};
+using State = detail::RidgeState;
+using StateMap = detail::RidgeStateMap;
 
 // The march from a shadow pixel along `step` (a unit pixel vector): the
 // distance in pixels to the first lit sample (the shadow's edge lies within

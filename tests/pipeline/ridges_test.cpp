@@ -83,5 +83,39 @@ TEST(Ridges, ShadowRunningOffTheImageHasNoHeight) {
   EXPECT_EQ(ridges.accepted, 0);
 }
 
+// Attached shadow north of the wall's edge, one lit row between: two rows of
+// it right where the two-steps test looks (rows kWallRow - 2 and - 1).
+LampShadows wall_with_attached_band_north() {
+  LampShadows shadows = testing::wall_shadow(cv::Vec3d(0.0, 1e7, 1e7), 2.0);
+  const cv::Rect band(110, testing::kWallRow - 2, 100, 2);
+  shadows.attached(band).setTo(255);
+  shadows.shadow(band).setTo(255);
+  return shadows;
+}
+
+TEST(Ridges, AnAttachedOnlyRegionIsLitForTheWalk) {
+  // The band is a region of its own without cast shadow: it casts nothing,
+  // so the wall's edge below it still passes the two-steps test.
+  const cv::Vec3d lamp(0.0, 1e7, 1e7);
+  const LampRidges ridges =
+      find_ridges(wall_with_attached_band_north(), lamp, testing::ridge_homography());
+  for (int col = 115; col < 205; ++col)
+    EXPECT_TRUE(ridges.ridge.at<std::uint8_t>(testing::kWallRow + 1, col)) << col;
+}
+
+TEST(Ridges, AttachedShadowJoinedToCastShadowIsPartOfItsRegion) {
+  // One attached pixel in the lit row touches the band above it and, only
+  // diagonally, the wall's shadow: band and shadow are one region, which
+  // holds cast shadow, so the band is shadow and no pixel below it passes.
+  const cv::Vec3d lamp(0.0, 1e7, 1e7);
+  LampShadows shadows = wall_with_attached_band_north();
+  const cv::Point bridge(112, testing::kWallRow);
+  ASSERT_TRUE(shadows.cast.at<std::uint8_t>(bridge + cv::Point(1, 1)));
+  shadows.attached.at<std::uint8_t>(bridge) = 255;
+  shadows.shadow.at<std::uint8_t>(bridge) = 255;
+  const LampRidges ridges = find_ridges(shadows, lamp, testing::ridge_homography());
+  EXPECT_EQ(cv::countNonZero(ridges.ridge.row(testing::kWallRow + 1).colRange(115, 205)), 0);
+}
+
 }  // namespace
 }  // namespace horizon::pipeline

@@ -92,5 +92,37 @@ TEST(ShadowPasses, RepeatedRunsGiveTheSameMasksAndRidges) {
   }
 }
 
+TEST(ShadowPasses, AllLampsAtOnceGiveEachLampItsOwnResult) {
+  // The first pass shared by the lamps must change nothing: a plane with a
+  // strip facing away from some lamps (attached), pixels without a normal
+  // (grey-level threshold) and pixels the image does not trust.
+  NormalMaps maps = flat_plane();
+  maps.normals.colRange(250, 280).setTo(cv::Scalar(-0.8, 0.0, 0.6));  // faces west
+  maps.valid(cv::Rect(20, 200, 30, 20)).setTo(0);
+  const std::vector<cv::Vec3d> lamps{kNorthLamp, {495.0, 0.0, 495.0}, {-350.0, -350.0, 495.0}};
+  std::vector<CorrectedImage> images;
+  for (size_t k = 0; k < lamps.size(); ++k) {
+    images.push_back(observe(maps, k != 1));
+    images.back().valid(cv::Rect(300, 10, 5, 5)).setTo(0);
+  }
+  const cv::Mat world = world_positions(kH, kSize);
+  const std::vector<LampShadows> together = detect_shadows(images, maps, lamps, world);
+  ASSERT_EQ(together.size(), lamps.size());
+  for (size_t k = 0; k < lamps.size(); ++k) {
+    SCOPED_TRACE(k);
+    const LampShadows alone = detect_shadows(images[k], maps, lamps[k], world);
+    EXPECT_EQ(together[k].ratio_threshold, alone.ratio_threshold);
+    EXPECT_EQ(together[k].lit_level, alone.lit_level);
+    EXPECT_EQ(together[k].ambient, alone.ambient);
+    expect_same_threshold(together[k].ratio_histogram, alone.ratio_histogram);
+    expect_same_threshold(together[k].grey, alone.grey);
+    EXPECT_EQ(cv::norm(together[k].ratio, alone.ratio, cv::NORM_INF), 0.0);
+    for (const auto mask :
+         {&LampShadows::shadow, &LampShadows::attached, &LampShadows::cast, &LampShadows::valid})
+      EXPECT_EQ(cv::countNonZero(together[k].*mask != alone.*mask), 0);
+  }
+  EXPECT_GT(cv::countNonZero(together[1].attached), 0);
+}
+
 }  // namespace
 }  // namespace horizon::pipeline

@@ -1,5 +1,6 @@
 #include "regions.hpp"
 
+#include <algorithm>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <utility>
@@ -34,6 +35,42 @@ cv::Mat take_buffer(cv::Size size) {
     }
   }
   return {};
+}
+
+// Above this area the fills cost more than labelling the whole image.
+constexpr int kLocalAreaLimit = 9;
+
+// Candidate pixels among the 8 neighbours of (col, row).
+int candidate_neighbours(const cv::Mat& candidates, int col, int row) {
+  int count = 0;
+  for (int r = std::max(row - 1, 0); r <= std::min(row + 1, candidates.rows - 1); ++r) {
+    const std::uint8_t* c = candidates.ptr<std::uint8_t>(r);
+    for (int k = std::max(col - 1, 0); k <= std::min(col + 1, candidates.cols - 1); ++k)
+      count += c[k] != 0 ? 1 : 0;
+  }
+  return count - 1;  // not the pixel itself
+}
+
+// Whether the 8-connected region of `start` holds at least `min_area`
+// pixels, by a fill that stops there (`seen`: scratch).
+bool region_reaches(const cv::Mat& candidates, cv::Point start, int min_area,
+                    std::vector<cv::Point>& seen) {
+  const cv::Rect image({0, 0}, candidates.size());
+  seen.assign(1, start);
+  for (size_t i = 0; i < seen.size(); ++i) {
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const cv::Point q = seen[i] + cv::Point(dc, dr);
+        if (!image.contains(q) || !candidates.at<std::uint8_t>(q) ||
+            std::find(seen.begin(), seen.end(), q) != seen.end())
+          continue;
+        seen.push_back(q);
+        if (static_cast<int>(seen.size()) >= min_area)
+          return true;
+      }
+    }
+  }
+  return static_cast<int>(seen.size()) >= min_area;
 }
 
 }  // namespace
@@ -82,6 +119,42 @@ void paint_regions(const Regions& regions, const std::vector<std::uint8_t>& valu
       }
     }
   });
+}
+
+void keep_large_regions(const cv::Mat& candidates, int min_area, cv::Mat& kept) {
+  constexpr std::uint8_t kKept = 255;
+  if (min_area > kLocalAreaLimit) {
+    const Regions regions = label_regions(candidates);
+    std::vector<std::uint8_t> value(regions.area.size(), 0);
+    for (std::size_t label = 1; label < value.size(); ++label)
+      value[label] = regions.area[label] >= min_area ? kKept : 0;
+    paint_regions(regions, value, kept);
+    return;
+  }
+  kept.create(candidates.size(), CV_8UC1);
+  std::vector<std::vector<int>> unsettled(static_cast<std::size_t>(candidates.rows));
+  cv::parallel_for_(cv::Range(0, candidates.rows), [&](const cv::Range& rows) {
+    for (int row = rows.start; row < rows.end; ++row) {
+      const std::uint8_t* c = candidates.ptr<std::uint8_t>(row);
+      std::uint8_t* out = kept.ptr<std::uint8_t>(row);
+      for (int col = 0; col < candidates.cols; ++col) {
+        out[col] = 0;
+        if (!c[col])
+          continue;
+        if (candidate_neighbours(candidates, col, row) + 1 >= min_area)
+          out[col] = kKept;
+        else
+          unsettled[static_cast<std::size_t>(row)].push_back(col);
+      }
+    }
+  });
+  std::vector<cv::Point> seen;
+  for (int row = 0; row < candidates.rows; ++row) {
+    for (const int col : unsettled[static_cast<std::size_t>(row)]) {
+      if (region_reaches(candidates, {col, row}, min_area, seen))
+        kept.at<std::uint8_t>(row, col) = kKept;
+    }
+  }
 }
 
 }  // namespace horizon::pipeline::detail

@@ -34,4 +34,12 @@ Regions label_regions(const cv::Mat& mask, bool with_areas = true);
 void paint_regions(const Regions& regions, const std::vector<std::uint8_t>& value_of_label,
                    cv::Mat& out);
 
+// `kept` (CV_8UC1) = 255 where the pixel of `candidates` (CV_8UC1, non-zero)
+// is in an 8-connected region of at least `min_area` pixels, else 0: what
+// label_regions and paint_regions give by area. For the small areas of noise
+// specks no labelling is needed: a pixel with min_area - 1 candidate
+// neighbours is in a region that large, and each of the few others is
+// settled by a fill that stops at min_area pixels.
+void keep_large_regions(const cv::Mat& candidates, int min_area, cv::Mat& kept);
+
 }  // namespace horizon::pipeline::detail

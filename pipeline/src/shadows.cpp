@@ -183,12 +183,9 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
 // Cast shadow without the 8-connected regions smaller than `min_area`: the
 // candidates (1) become 255 or 0 by region.
 void drop_small_regions(cv::Mat& cast, int min_area) {
-  const detail::Regions regions = detail::label_regions(cast);
-  std::vector<std::uint8_t> value(regions.area.size(), 0);
-  for (std::size_t label = 1; label < value.size(); ++label) {
-    value[label] = regions.area[label] >= min_area ? kOn : 0;
-  }
-  detail::paint_regions(regions, value, cast);
+  cv::Mat kept;
+  detail::keep_large_regions(cast, min_area, kept);
+  cast = kept;
 }
 
 // Checks the inputs of one lamp's detection.

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "analytic_bench.hpp"
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/ridges.hpp"
@@ -122,6 +124,44 @@ TEST(ShadowPasses, AllLampsAtOnceGiveEachLampItsOwnResult) {
       EXPECT_EQ(cv::countNonZero(together[k].*mask != alone.*mask), 0);
   }
   EXPECT_GT(cv::countNonZero(together[1].attached), 0);
+}
+
+// Cast regions of at least `min_area` pixels of `all` (every region), by
+// labelling: what the small regions' filter must give.
+cv::Mat regions_of_area(const cv::Mat& all, int min_area) {
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(all, labels, stats, centroids, 8, CV_32S);
+  cv::Mat out = cv::Mat::zeros(all.size(), CV_8UC1);
+  for (int label = 1; label < count; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) >= min_area)
+      out.setTo(255, labels == label);
+  }
+  return out;
+}
+
+TEST(ShadowPasses, SmallCastRegionsAreDroppedExactlyAsByLabelling) {
+  // Specks of shadow of every small size and shape, scattered at random.
+  const NormalMaps maps = flat_plane();
+  CorrectedImage image = observe(maps, false);
+  cv::RNG rng(3);
+  for (int row = 0; row < kSize.height; ++row) {
+    for (int col = 0; col < kSize.width; ++col) {
+      if (rng.uniform(0.0, 1.0) < 0.15)
+        image.value.at<float>(row, col) *= 0.1F;
+    }
+  }
+  ShadowParams every_region;
+  every_region.min_cast_area_px = 1;
+  const LampShadows all = detect_shadows(image, maps, kNorthLamp, kH, every_region);
+  for (const int min_area : {2, 3, 5, 9, 10, 40}) {
+    SCOPED_TRACE(min_area);
+    ShadowParams params;
+    params.min_cast_area_px = min_area;
+    const LampShadows s = detect_shadows(image, maps, kNorthLamp, kH, params);
+    const cv::Mat expected = regions_of_area(all.cast, min_area);
+    EXPECT_GT(cv::countNonZero(all.cast != expected), 0);  // some regions are dropped
+    EXPECT_EQ(cv::countNonZero(s.cast != expected), 0);
+  }
 }
 
 }  // namespace

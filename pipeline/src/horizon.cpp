@@ -252,12 +252,24 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
                                      const std::vector<LampRidges>& ridges,
                                      const std::vector<cv::Vec3d>& lamps_mm,
                                      const cv::Matx33d& px_to_mm, const HorizonParams& params) {
+  if (shadows.size() != kDirections)
+    throw std::invalid_argument("horizon maps need the shadows and ridges of all eight lamps");
+  // Every direction's sweep needs the world position of most pixels: once.
+  return horizon_maps(shadows, ridges, lamps_mm, px_to_mm,
+                      world_positions(px_to_mm, shadows[0].shadow.size()), params);
+}
+
+std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
+                                     const std::vector<LampRidges>& ridges,
+                                     const std::vector<cv::Vec3d>& lamps_mm,
+                                     const cv::Matx33d& px_to_mm, const cv::Mat& world_mm,
+                                     const HorizonParams& params) {
   if (shadows.size() != kDirections || ridges.size() != kDirections ||
       lamps_mm.size() != kDirections)
     throw std::invalid_argument("horizon maps need the shadows and ridges of all eight lamps");
+  if (world_mm.size() != shadows[0].shadow.size() || world_mm.type() != CV_32FC2)
+    throw std::invalid_argument("horizon maps need a CV_32FC2 world position per pixel");
   std::vector<HorizonMap> maps(kDirections);
-  // Every direction's sweep needs the world position of most pixels: once.
-  const cv::Mat world_mm = world_positions(px_to_mm, shadows[0].shadow.size());
   // Each lamp's ridge pixels serve its own direction and the opposing ones.
   std::vector<std::vector<cv::Point>> pixels(kDirections);
   cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {

@@ -168,10 +168,11 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
   // The lamps' shadows and ridges are independent of each other: one lamp per
   // worker keeps both cores busy through the parts of each that are serial
   // (region fills, histogram merges).
+  // Every lamp's shadows and every direction's sweep need each pixel's world
+  // position: computed once for all.
+  cv::Mat world_mm;
   clock.run("shadows", 0.6, [&] {
-    // Every lamp needs each pixel's world position: computed once for all.
-    const cv::Mat world_mm =
-        world_positions(result.geometry.px_to_mm, result.normals.normals.size());
+    world_mm = world_positions(result.geometry.px_to_mm, result.normals.normals.size());
     result.shadows = detect_shadows(result.corrected, result.normals, result.lamp_positions_mm,
                                     world_mm, params.shadows);
   });
@@ -184,7 +185,7 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
   });
   clock.run("horizon", 0.85, [&] {
     result.horizons = horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
-                                   result.geometry.px_to_mm, params.horizon);
+                                   result.geometry.px_to_mm, world_mm, params.horizon);
   });
   if (progress)
     progress("done", 1.0);

@@ -144,4 +144,44 @@ void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMa
     lamps[k].sums->merge(total.lamps[k]);
 }
 
+float float_at_or_above(double t) {
+  float f = static_cast<float>(t);
+  if (static_cast<double>(f) < t)
+    f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+namespace {
+
+int mark_cast_pixels(int width, const float* __restrict ratio,
+                     const std::uint8_t* __restrict image_ok,
+                     const std::uint8_t* __restrict normal_ok,
+                     const std::uint8_t* __restrict attached, const float* __restrict value,
+                     std::uint8_t* __restrict cast, std::uint8_t* __restrict grazing,
+                     const CastRowLimits limits) {
+  int grazing_count = 0;
+  for (int col = 0; col < width; ++col) {
+    const std::uint8_t known = (image_ok[col] != 0) & (normal_ok[col] != 0) & (attached[col] == 0);
+    const std::uint8_t dark_ratio = known & (ratio[col] < limits.ratio_below);
+    const std::uint8_t test_grazing =
+        known & (dark_ratio == 0) & limits.grazing & (ratio[col] < limits.grazing_below);
+    // Pixels without a normal by grey level (bitwise, as the masks were
+    // combined before).
+    const std::uint8_t no_normal = (image_ok[col] & ~normal_ok[col]) != 0;
+    const std::uint8_t dark_grey = (known == 0) & no_normal & (value[col] < limits.grey_below);
+    cast[col] = (dark_ratio | dark_grey) & (attached[col] == 0);
+    grazing[col] = test_grazing;
+    grazing_count += test_grazing;
+  }
+  return grazing_count;
+}
+
+}  // namespace
+
+int mark_cast_row(int width, const CastRowInputs& in, const CastRowLimits& limits,
+                  std::uint8_t* cast, std::uint8_t* grazing) {
+  return mark_cast_pixels(width, in.ratio, in.image_ok, in.normal_ok, in.attached, in.value, cast,
+                          grazing, limits);
+}
+
 }  // namespace horizon::pipeline::detail

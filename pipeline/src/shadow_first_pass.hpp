@@ -131,4 +131,30 @@ struct FirstPassLamp {
 void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMaps& maps,
                          const cv::Mat& world_mm, const ShadowParams& params);
 
+// The smallest float f with f >= t, so that `v < f` is `v < t` for every
+// float v (compared in double, as the tests are written).
+float float_at_or_above(double t);
+
+// A row of the cast candidates' pass (shadows.cpp), in a loop that
+// vectorises (here, for this file's flags): `cast` = 1 where the pixel is
+// dark and not attached, else 0; `grazing` = 1 where it is not dark by the
+// image's threshold but must still be tested against the grazing threshold,
+// which needs its n . l (the caller's, at those few pixels).
+struct CastRowInputs {
+  const float* ratio;
+  const std::uint8_t* image_ok;
+  const std::uint8_t* normal_ok;
+  const std::uint8_t* attached;
+  const float* value;
+};
+struct CastRowLimits {
+  float ratio_below;    // dark below this ratio (the image's threshold)
+  float grazing_below;  // below this ratio the grazing test may still find it dark
+  bool grazing;         // whether there is a grazing test (a known ambient)
+  float grey_below;     // without a normal: dark below this value
+};
+// Returns the number of pixels marked in `grazing`.
+int mark_cast_row(int width, const CastRowInputs& in, const CastRowLimits& limits,
+                  std::uint8_t* cast, std::uint8_t* grazing);
+
 }  // namespace horizon::pipeline::detail

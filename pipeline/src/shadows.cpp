@@ -151,30 +151,26 @@ void choose_ratio_threshold(const FirstPassSums& first, const detail::UniformHis
 void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, const Work& work,
                           const ShadowParams& params, LampShadows& out) {
   const double cap = params.max_grazing_threshold * out.lit_level;
-  const auto grey = static_cast<float>(out.grey.value);
+  const detail::CastRowLimits limits{detail::float_at_or_above(out.ratio_threshold),
+                                     detail::float_at_or_above(cap), out.ambient > 0.0,
+                                     static_cast<float>(out.grey.value)};
   cv::parallel_for_(cv::Range(0, out.ratio.rows), [&](const cv::Range& rows) {
+    std::vector<std::uint8_t> grazing(static_cast<size_t>(out.ratio.cols));
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const detail::RatioKnownRow ok = work.has_ratio(row);
-      const float* value = image.value.ptr<float>(row);
-      const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
-      const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
-      const std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
       std::uint8_t* cast = out.cast.ptr<std::uint8_t>(row);
+      const detail::CastRowInputs in{
+          r, image.valid.ptr<std::uint8_t>(row), maps.valid.ptr<std::uint8_t>(row),
+          out.attached.ptr<std::uint8_t>(row), image.value.ptr<float>(row)};
+      if (detail::mark_cast_row(out.ratio.cols, in, limits, cast, grazing.data()) == 0)
+        continue;
+      // Not below the image's threshold, not at or above the cap: below
+      // halfway between the lit level and the ambient at this n . l?
       for (int col = 0; col < out.ratio.cols; ++col) {
-        bool dark = false;
-        if (ok[col]) {
-          // Below the image's threshold a pixel is dark whatever its n . l;
-          // at or above the cap it is lit whatever its n . l.
-          dark = r[col] < out.ratio_threshold;
-          if (!dark && out.ambient > 0.0 && r[col] < cap) {
-            const double grazing = 0.5 * (out.lit_level + out.ambient / work.cosine(row, col));
-            dark = r[col] < std::max(out.ratio_threshold, std::min(grazing, cap));
-          }
-        } else if ((image_ok[col] & ~normal_ok[col]) != 0) {
-          dark = value[col] < grey;
-        }
-        cast[col] = dark && !attached[col] ? 1 : 0;
+        if (!grazing[static_cast<size_t>(col)])
+          continue;
+        const double level = 0.5 * (out.lit_level + out.ambient / work.cosine(row, col));
+        cast[col] = r[col] < std::max(out.ratio_threshold, std::min(level, cap)) ? 1 : 0;
       }
     }
   });

@@ -45,4 +45,13 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
                                      const std::vector<cv::Vec3d>& lamps_mm,
                                      const cv::Matx33d& px_to_mm, const HorizonParams& params = {});
 
+// The same with every pixel's world position given (CV_32FC2, as
+// world_positions(px_to_mm, size) gives it), so the shadows and the horizon
+// maps share one map.
+std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
+                                     const std::vector<LampRidges>& ridges,
+                                     const std::vector<cv::Vec3d>& lamps_mm,
+                                     const cv::Matx33d& px_to_mm, const cv::Mat& world_mm,
+                                     const HorizonParams& params = {});
+
 }  // namespace horizon::pipeline

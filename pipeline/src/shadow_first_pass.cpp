@@ -36,9 +36,12 @@ void row_cosines(const cv::Vec3d& lamp_mm, const cv::Vec2f* world, const cv::Vec
 // Scratch rows of one worker.
 struct RowScratch {
   explicit RowScratch(int width)
-      : cosines(static_cast<size_t>(width)), known(static_cast<size_t>(width)) {}
+      : cosines(static_cast<size_t>(width)),
+        known(static_cast<size_t>(width)),
+        bins(static_cast<size_t>(width)) {}
   std::vector<float> cosines;
   std::vector<std::uint8_t> known;  // 1 where the pixel got a ratio
+  std::vector<std::int32_t> bins;   // the percentile histogram's bin of its ratio
 };
 
 // The largest float f with f <= t, so that `c <= f` is `c <= t` for every
@@ -96,11 +99,23 @@ void compare_row(const FirstPassLamp& lamp, const NormalMaps& maps, const cv::Ma
       lamp.out->attached.ptr<std::uint8_t>(row), lamp.out->valid.ptr<std::uint8_t>(row),
       scratch.known.data(), float_at_or_below(params.attached_max_cosine),
       static_cast<float>(params.ratio_range));
+  const RatioKnownRow has_ratio{lamp.image->valid.ptr<std::uint8_t>(row),
+                                maps.valid.ptr<std::uint8_t>(row),
+                                lamp.out->attached.ptr<std::uint8_t>(row)};
+  std::int32_t* bins = scratch.bins.data();
+  const int fine_bins = part.fine.bins();
+  ratio_bins(width, ratio, has_ratio, part.fine.top(), part.fine.scale(), fine_bins, bins);
+  const bool also_median = !part.median_from_fine();
   for (int col = 0; col < width; ++col) {
     if (!known[col])
       continue;
+    // FirstPassSums::add, with the percentile's bin worked out above.
     ++part.known;
-    part.add(ratio[col]);
+    if (also_median)
+      part.ratios.add(ratio[col]);
+    part.stats.add(ratio[col]);
+    if (bins[col] < fine_bins)
+      part.fine.add_to_bin(bins[col]);
   }
 }
 
@@ -142,6 +157,33 @@ void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMa
   });
   for (size_t k = 0; k < lamps.size(); ++k)
     lamps[k].sums->merge(total.lamps[k]);
+}
+
+namespace {
+
+void bins_of_row(int width, const float* __restrict ratio, const std::uint8_t* __restrict image_ok,
+                 const std::uint8_t* __restrict normal_ok, const std::uint8_t* __restrict attached,
+                 double top, double scale, int bins, std::int32_t* __restrict out) {
+  for (int col = 0; col < width; ++col) {
+    const double v = ratio[col];
+    // Bitwise, not short-circuit: no branches. UniformHistogram::add counts
+    // a NaN too (neither below 0 nor at or above the top).
+    const std::int32_t counted = (image_ok[col] != 0) & (normal_ok[col] != 0) &
+                                 (attached[col] == 0) & !((v < 0.0) | (v >= top));
+    // Only values in [0, top) are converted (a NaN as 0: bin 0, as cvFloor
+    // gives it), so t >= 0 and truncation is cvFloor.
+    const double inside = (v >= 0.0) & (v < top) ? v : 0.0;
+    const int truncated = static_cast<int>(inside * scale);
+    const int bin = truncated > bins - 1 ? bins - 1 : truncated;
+    out[col] = counted ? bin : bins;
+  }
+}
+
+}  // namespace
+
+void ratio_bins(int width, const float* ratio, const RatioKnownRow& known, double top, double scale,
+                int bins, std::int32_t* out) {
+  bins_of_row(width, ratio, known.image_ok, known.normal_ok, known.attached, top, scale, bins, out);
 }
 
 float float_at_or_above(double t) {

@@ -131,6 +131,14 @@ struct FirstPassLamp {
 void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMaps& maps,
                          const cv::Mat& world_mm, const ShadowParams& params);
 
+// Per pixel of a row, the bin UniformHistogram(bins, top) would count its
+// ratio in, or `bins` where it counts none: no ratio (RatioKnownRow) or
+// outside [0, top). In a loop that vectorises; the same binning as
+// UniformHistogram::add, which bins a NaN in bin 0 (cvFloor of a NaN is
+// INT_MIN on x86, clamped) and so does this, without converting a NaN.
+void ratio_bins(int width, const float* ratio, const RatioKnownRow& known, double top, double scale,
+                int bins, std::int32_t* out);
+
 // The smallest float f with f >= t, so that `v < f` is `v < t` for every
 // float v (compared in double, as the tests are written).
 float float_at_or_above(double t);

@@ -55,7 +55,7 @@ struct AmbientSums {
   double top;
   double ratios_top;
   detail::UniformHistogram values;
-  detail::InterleavedHistogram ratios;
+  detail::UniformHistogram ratios;
 };
 
 // The top of the ratio threshold's histogram (histogram_threshold's
@@ -98,25 +98,30 @@ detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& f
   AmbientSums sums(out.lit_level, params.ratio_histogram.bins, ratio_top);
   const bool count_ratios = ratio_top > 0.0;
   parallel_rows(out.ratio.rows, sums, [&](const cv::Range& rows, AmbientSums& part) {
+    detail::LaneCounts lanes(part.ratios.bins());
+    std::vector<std::int32_t> bins(static_cast<size_t>(out.ratio.cols));
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
       const detail::RatioKnownRow ok = work.has_ratio(row);
+      if (count_ratios) {
+        detail::ratio_bins(out.ratio.cols, r, ok, part.ratios.top(), part.ratios.scale(),
+                           part.ratios.bins(), bins.data());
+        for (int col = 0; col < out.ratio.cols; ++col)
+          lanes.add(bins[static_cast<size_t>(col)], col);
+      }
       for (int col = 0; col < out.ratio.cols; ++col) {
-        if (!ok[col])
-          continue;
-        if (count_ratios)
-          part.ratios.add(r[col], col);
-        if (!(r[col] < dark))
+        if (!(r[col] < dark) || !ok[col])
           continue;
         const float c = work.cosine(row, col);
         if (c >= min_cosine)
           part.values.add(r[col] * c);
       }
     }
+    lanes.move_to(part.ratios);
   });
   out.ambient = histogram_median(sums.values, out.lit_level,
                                  std::max(1.0, params.min_shadow_fraction * known));
-  return sums.ratios.merged();
+  return sums.ratios;
 }
 
 // The paper's histogram minimisation on the ratio when it finds a clear,

@@ -32,6 +32,15 @@ class UniformHistogram {
     ++counts_[static_cast<size_t>(index)];
   }
 
+  double top() const { return top_; }
+  double scale() const { return scale_; }
+  // add() in two steps, for a caller that works out the bins of many values
+  // at once (ratio_bins): the count of one bin, 0 <= bin < bins().
+  void add_to_bin(std::int32_t bin) { ++counts_[static_cast<size_t>(bin)]; }
+  void add_to_bin(std::int32_t bin, std::uint32_t count) {
+    counts_[static_cast<size_t>(bin)] += count;
+  }
+
   // Adds another histogram of the same bins (per-worker histograms).
   void merge(const UniformHistogram& other) {
     for (size_t i = 0; i < counts_.size(); ++i)
@@ -69,29 +78,34 @@ class UniformHistogram {
 
 // Neighbouring pixels' values often fall into the same bin of a coarse
 // histogram, and then each increment waits for the one before it (a store,
-// then a load of the same count). Counted in turn into four copies, merged
-// at the end, consecutive increments overlap; the counts are the same.
-class InterleavedHistogram {
+// then a load of the same count). Counted in turn into four lanes (bin-major,
+// so a bin's lanes share a cache line) and added to the histogram at the end,
+// consecutive increments overlap; the counts are the same. One more bin
+// takes the values that are not counted (ratio_bins gives them bins()).
+class LaneCounts {
  public:
-  InterleavedHistogram(int bins, double top) : lanes_(kLanes, UniformHistogram(bins, top)) {}
+  explicit LaneCounts(int bins) : bins_(bins), counts_(static_cast<size_t>(bins + 1) * kLanes, 0) {}
 
   // `turn`: any integer that changes from one value to the next (a column).
-  void add(float value, int turn) { lanes_[static_cast<size_t>(turn & (kLanes - 1))].add(value); }
-  void merge(const InterleavedHistogram& other) {
-    for (size_t i = 0; i < lanes_.size(); ++i)
-      lanes_[i].merge(other.lanes_[i]);
+  void add(std::int32_t bin, int turn) {
+    ++counts_[static_cast<size_t>(bin) * kLanes + static_cast<size_t>(turn & (kLanes - 1))];
   }
-  UniformHistogram merged() const {
-    UniformHistogram out = lanes_[0];
-    for (size_t i = 1; i < lanes_.size(); ++i)
-      out.merge(lanes_[i]);
-    return out;
+  // Adds the counts (without the extra bin) to `hist`, of the same bins,
+  // and clears them.
+  void move_to(UniformHistogram& hist) {
+    for (int bin = 0; bin < bins_; ++bin) {
+      std::uint32_t sum = 0;
+      for (size_t lane = 0; lane < kLanes; ++lane)
+        sum += counts_[static_cast<size_t>(bin) * kLanes + lane];
+      hist.add_to_bin(bin, sum);
+    }
+    std::fill(counts_.begin(), counts_.end(), 0);
   }
-  int bins() const { return lanes_[0].bins(); }
 
  private:
-  static constexpr int kLanes = 4;  // a power of two
-  std::vector<UniformHistogram> lanes_;
+  static constexpr size_t kLanes = 4;  // a power of two
+  int bins_;
+  std::vector<std::uint32_t> counts_;
 };
 
 }  // namespace horizon::pipeline::detail

@@ -1,6 +1,7 @@
 #include "shadow_first_pass.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -106,17 +107,29 @@ void compare_row(const FirstPassLamp& lamp, const NormalMaps& maps, const cv::Ma
   const int fine_bins = part.fine.bins();
   ratio_bins(width, ratio, has_ratio, part.fine.top(), part.fine.scale(), fine_bins, bins);
   const bool also_median = !part.median_from_fine();
+  // FirstPassSums::add, with the percentile's bin worked out above and the
+  // stats of the row kept apart: the largest value in four lanes, so that
+  // each comparison does not wait for the one before (the same maximum).
+  MaskedStats row_stats;
+  std::array<float, 4> largest;
+  largest.fill(row_stats.largest);
   for (int col = 0; col < width; ++col) {
     if (!known[col])
       continue;
-    // FirstPassSums::add, with the percentile's bin worked out above.
-    ++part.known;
+    const float r = ratio[col];
     if (also_median)
-      part.ratios.add(ratio[col]);
-    part.stats.add(ratio[col]);
+      part.ratios.add(r);
+    ++row_stats.total;
+    row_stats.below += r < 0.0F ? 1 : 0;
+    float& lane = largest[static_cast<size_t>(col & 3)];
+    lane = r > lane ? r : lane;
     if (bins[col] < fine_bins)
       part.fine.add_to_bin(bins[col]);
   }
+  for (const float lane : largest)
+    row_stats.largest = lane > row_stats.largest ? lane : row_stats.largest;
+  part.known += row_stats.total;
+  part.stats.merge(row_stats);
 }
 
 // Every lamp's counts, one worker's share.

@@ -152,9 +152,9 @@ void choose_ratio_threshold(const FirstPassSums& first, const detail::UniformHis
 // ambient alone gives at that n . l. There the ambient is a large part of what
 // a lit pixel shows, so a single threshold on the ratio would miss the shadow.
 // Pixels without a normal are dark below the grey-level threshold. Writes the
-// dark pixels that are not attached (the cast candidates) as 1 into `cast`.
+// dark pixels that are not attached (the cast candidates) as 1 into `candidates`, else 0.
 void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, const Work& work,
-                          const ShadowParams& params, LampShadows& out) {
+                          const ShadowParams& params, const LampShadows& out, cv::Mat& candidates) {
   const double cap = params.max_grazing_threshold * out.lit_level;
   const detail::CastRowLimits limits{detail::float_at_or_above(out.ratio_threshold),
                                      detail::float_at_or_above(cap), out.ambient > 0.0,
@@ -163,7 +163,7 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
     std::vector<std::uint8_t> grazing(static_cast<size_t>(out.ratio.cols));
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      std::uint8_t* cast = out.cast.ptr<std::uint8_t>(row);
+      std::uint8_t* cast = candidates.ptr<std::uint8_t>(row);
       const detail::CastRowInputs in{
           r, image.valid.ptr<std::uint8_t>(row), maps.valid.ptr<std::uint8_t>(row),
           out.attached.ptr<std::uint8_t>(row), image.value.ptr<float>(row)};
@@ -179,14 +179,6 @@ void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, c
       }
     }
   });
-}
-
-// Cast shadow without the 8-connected regions smaller than `min_area`: the
-// candidates (1) become 255 or 0 by region.
-void drop_small_regions(cv::Mat& cast, int min_area) {
-  cv::Mat kept;
-  detail::keep_large_regions(cast, min_area, kept);
-  cast = kept;
 }
 
 // Checks the inputs of one lamp's detection.
@@ -213,7 +205,6 @@ struct LampDetection {
     out.ratio.create(size, CV_32FC1);
     out.attached.create(size, CV_8UC1);
     out.valid.create(size, CV_8UC1);
-    out.cast.create(size, CV_8UC1);
     work.image = &image;
     work.attached = &out.attached;
     work.world_mm = &world_mm;
@@ -244,8 +235,13 @@ void finish_detection(const CorrectedImage& image, const NormalMaps& maps,
   // anyway) the paper's grey-level threshold decides.
   if (d.first.no_normal > 0)
     out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
-  mark_cast_candidates(image, maps, d.work, params, out);
-  drop_small_regions(out.cast, params.min_cast_area_px);
+  // The candidates (1) are scratch, kept for the next lamp on this thread
+  // (fresh memory costs a page fault per 4 KB); the cast shadow is them
+  // without the 8-connected regions smaller than the minimum area.
+  thread_local cv::Mat candidates;
+  candidates.create(image.value.size(), CV_8UC1);
+  mark_cast_candidates(image, maps, d.work, params, out, candidates);
+  detail::keep_large_regions(candidates, params.min_cast_area_px, out.cast);
   out.shadow = out.cast | out.attached;
 }
 

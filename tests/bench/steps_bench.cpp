@@ -64,11 +64,10 @@ void set_pixels(benchmark::State& state, const Prepared& p) {
 void BM_Shadows(benchmark::State& state) {
   const Prepared& p = prepared_at(state.range(0));
   const PipelineResult& r = p.result;
+  // As the runner does it: the world positions, then every lamp at once.
   for (auto _ : state) {
-    for (size_t k = 0; k < r.corrected.size(); ++k) {
-      benchmark::DoNotOptimize(
-          detect_shadows(r.corrected[k], r.normals, r.lamp_positions_mm[k], r.geometry.px_to_mm));
-    }
+    const cv::Mat world = world_positions(r.geometry.px_to_mm, r.normals.normals.size());
+    benchmark::DoNotOptimize(detect_shadows(r.corrected, r.normals, r.lamp_positions_mm, world));
   }
   set_pixels(state, p);
 }
@@ -79,10 +78,12 @@ void BM_ShadowsAndRidgesPlaster(benchmark::State& state) {
   const Prepared& p = prepared_at(state.range(0), "plaster");
   const PipelineResult& r = p.result;
   for (auto _ : state) {
-    for (size_t k = 0; k < r.corrected.size(); ++k) {
-      const LampShadows shadows =
-          detect_shadows(r.corrected[k], r.normals, r.lamp_positions_mm[k], r.geometry.px_to_mm);
-      benchmark::DoNotOptimize(find_ridges(shadows, r.lamp_positions_mm[k], r.geometry.px_to_mm));
+    const cv::Mat world = world_positions(r.geometry.px_to_mm, r.normals.normals.size());
+    const std::vector<LampShadows> shadows =
+        detect_shadows(r.corrected, r.normals, r.lamp_positions_mm, world);
+    for (size_t k = 0; k < shadows.size(); ++k) {
+      benchmark::DoNotOptimize(
+          find_ridges(shadows[k], r.lamp_positions_mm[k], r.geometry.px_to_mm));
     }
   }
   set_pixels(state, p);

@@ -30,8 +30,9 @@ function(horizon_test_suite name dir)
   # gmock, nlohmann-json and OpenCV are parsed once per batch instead of once
   # per file, which was most of CI's build time (docs/development.md).
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  target_link_libraries(${name} PRIVATE ${SUITE_UNPARSED_ARGUMENTS} GTest::gtest GTest::gmock
-                                        GTest::gtest_main horizon_warnings)
+  target_link_libraries(${name} PRIVATE ${SUITE_UNPARSED_ARGUMENTS} horizon_test_scratch
+                                        GTest::gtest GTest::gmock GTest::gtest_main
+                                        horizon_warnings)
   target_compile_definitions(${name} PRIVATE
     HORIZON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HORIZON_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -43,10 +44,15 @@ function(horizon_test_suite name dir)
                        PROPERTIES TIMEOUT 600 LABELS "${labels}")
 endfunction()
 
+# A scratch folder per test (support/scratch_dir.hpp), for every suite.
+add_library(horizon_test_scratch support/scratch_dir.cpp)
+target_include_directories(horizon_test_scratch PUBLIC support)
+target_link_libraries(horizon_test_scratch PRIVATE horizon_warnings)
 # Closed-form test scenes for the pipeline, shared by its tests and benchmarks.
 add_library(horizon_test_support support/analytic_bench.cpp)
 target_include_directories(horizon_test_support PUBLIC support)
-target_link_libraries(horizon_test_support PUBLIC horizon_pipeline PRIVATE horizon_warnings)
+target_link_libraries(horizon_test_support PUBLIC horizon_pipeline horizon_test_scratch
+                                           PRIVATE horizon_warnings)
 
 horizon_test_suite(horizon_common_tests common horizon_common)
 target_compile_definitions(horizon_common_tests PRIVATE HORIZON_EXPECTED_VERSION="${PROJECT_VERSION}")

@@ -5,8 +5,6 @@
 // folder, the lamp ledger, the event bus, operator prompts answered at once by
 // the bench's button, and the sequencer (as tests/daemon/sequencer_fixtures).
 
-#include <stdlib.h>
-
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -19,34 +17,11 @@
 #include "horizon/daemon/sequencer.hpp"
 #include "horizon/drivers/sim_rig.hpp"
 #include "horizon/sim/sim_operator_input.hpp"
+#include "scratch_dir.hpp"
 
 namespace horizon::bench {
 
-// A scratch folder on the tmpfs when there is one (the store fsyncs every
-// image; on a tmpfs that costs nothing, so the disk is not what is measured).
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::error_code error;
-    const bool shm = std::filesystem::is_directory("/dev/shm", error);
-    const std::filesystem::path parent = shm ? "/dev/shm" : std::filesystem::temp_directory_path();
-    std::string pattern = (parent / "horizon-capture-bench-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("cannot create a scratch folder under " + parent.string());
-    }
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using horizon::testing::ScratchDir;
 
 struct CaptureRigOptions {
   cv::Size size{160, 120};
@@ -156,7 +131,8 @@ class CaptureRig {
   sim::SimRelayBank* relays_ = nullptr;
   std::unique_ptr<sim::SimCamera> camera_;
   std::unique_ptr<drivers::LampGuard> guard_;
-  ScratchDir dir_;
+  // On the tmpfs: the disk's fsyncs are not what is measured.
+  ScratchDir dir_{"horizon-capture-bench", ScratchDir::Medium::memory_if_available};
   std::unique_ptr<daemon::SessionStore> store_;
   std::unique_ptr<daemon::LampLedger> ledger_;
   daemon::EventBus events_{4096};

@@ -179,7 +179,7 @@ bool has(const std::vector<Message>& messages, const std::string& prefix) {
 }
 
 TEST(HorizondNotify, ReadyStatusWatchdogThenStoppingOnSigterm) {
-  TempDir dir;
+  ScratchDir dir;
   NotifySocket socket(dir.path() / "notify");
   ASSERT_TRUE(socket.bound()) << "cannot bind " << (dir.path() / "notify");
   const int port = free_port();
@@ -229,7 +229,7 @@ TEST(HorizondNotify, ReadyStatusWatchdogThenStoppingOnSigterm) {
 }
 
 TEST(HorizondNotify, AStartUpErrorIsOneLineNamingTheFileAndExitStatusOne) {
-  TempDir dir;
+  ScratchDir dir;
   NotifySocket socket(dir.path() / "notify");
   std::ofstream(dir.path() / "rig.json") << "{\"format\": \"horizon-rig/1\"";
   const pid_t pid = spawn_horizond(dir.path() / "rig.json", dir.path(), dir.path() / "notify");

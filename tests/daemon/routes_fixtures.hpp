@@ -72,7 +72,8 @@ class DaemonUnderTest {
   std::string capture(const std::string& name = "small-objects") const;
 
  private:
-  TempDir dir_;  // first: the rig's paths lie in it
+  // First: the rig's paths lie in it.
+  ScratchDir dir_{"horizon-routes-test", ScratchDir::Medium::memory_if_available};
   std::unique_ptr<Daemon> daemon_;
 };
 

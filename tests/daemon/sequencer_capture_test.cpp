@@ -93,7 +93,7 @@ TEST_F(SequencerTest, ACaptureMakesTheSameMapsAsTheOfflinePipeline) {
   EXPECT_EQ(cv::norm(session.images.checkerboard, synth.session.images.checkerboard, cv::NORM_INF),
             0.0);
 
-  const TempDir offline;
+  const ScratchDir offline;
   pipeline::write_maps(offline.path(),
                        pipeline::to_maps(result, synth.session, params, std::string(64, '0')));
   const auto expected_maps = map_images(offline.path());

@@ -1,27 +1,10 @@
 #include "sequencer_fixtures.hpp"
 
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 namespace horizon::daemon::testing {
 
 using namespace std::chrono_literals;
-
-ScratchDir::ScratchDir() {
-  std::error_code error;
-  const bool shm = std::filesystem::is_directory("/dev/shm", error);
-  const std::filesystem::path parent = shm ? "/dev/shm" : std::filesystem::temp_directory_path();
-  std::string pattern = (parent / "horizon-sequencer-test-XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) {
-    throw std::runtime_error("cannot create a scratch folder under " + parent.string());
-  }
-  path_ = pattern;
-}
-
-ScratchDir::~ScratchDir() {
-  std::error_code ignored;
-  std::filesystem::remove_all(path_, ignored);
-}
 
 drivers::Frame HookedCamera::capture(std::chrono::milliseconds timeout) {
   std::function<void(int)> hook;

@@ -46,20 +46,7 @@ class HookedCamera final : public drivers::Camera {
 
 inline constexpr std::uint64_t kSeed = 11;
 
-// A scratch folder on a tmpfs when there is one: the store fsyncs every image
-// and manifest, which costs tens of milliseconds each on a disk and nothing
-// in memory, and the suite runs twice in CI.
-class ScratchDir {
- public:
-  ScratchDir();
-  ~ScratchDir();
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using horizon::testing::ScratchDir;
 
 class SequencerTest : public ::testing::Test {
  protected:
@@ -95,7 +82,7 @@ class SequencerTest : public ::testing::Test {
   std::unique_ptr<sim::SimCamera> sim_camera_;
   std::unique_ptr<HookedCamera> camera_;
   std::unique_ptr<drivers::LampGuard> guard_;
-  ScratchDir dir_;
+  ScratchDir dir_{"horizon-sequencer-test", ScratchDir::Medium::memory_if_available};
   std::unique_ptr<SessionStore> store_;
   std::unique_ptr<LampLedger> ledger_;
   EventBus events_{4096};

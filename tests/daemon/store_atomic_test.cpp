@@ -33,7 +33,7 @@ class StoreAtomicWrites : public ::testing::Test {
     store_ = SessionStore::open(dir_.path(), fakes_.options());
   }
 
-  TempDir dir_;
+  ScratchDir dir_;
   Fakes fakes_;
   std::unique_ptr<SessionStore> store_;
   std::string id_;

@@ -32,7 +32,7 @@ class StoreCalibration : public ::testing::Test {
     return read_json(dir_.path() / "calibrations" / id / "calibration.json");
   }
 
-  TempDir dir_;
+  ScratchDir dir_;
   Fakes fakes_;
   std::unique_ptr<SessionStore> store_;
 };

@@ -15,24 +15,14 @@
 #include <vector>
 
 #include "horizon/daemon/store/session_store.hpp"
+#include "scratch_dir.hpp"
 
 namespace horizon::daemon::testing {
 
 inline const cv::Size kFrame{16, 12};
 inline const std::vector<std::string> kLamps{"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
 
-// A fresh folder under the system temp dir, removed with its contents.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using horizon::testing::ScratchDir;
 
 // Says whatever free space the test sets, and remembers where it was asked.
 class FakeFreeSpace final : public FreeSpaceProbe {

@@ -47,7 +47,7 @@ class StoreRecovery : public ::testing::Test {
   fs::path folder(const std::string& id) const { return dir_.path() / "sessions" / id; }
   json manifest(const std::string& id) const { return read_json(folder(id) / "session.json"); }
 
-  TempDir dir_;
+  ScratchDir dir_;
   Fakes fakes_;
   std::unique_ptr<SessionStore> store_;
   std::string complete_, cancelled_, capturing_;

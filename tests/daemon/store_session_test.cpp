@@ -53,7 +53,7 @@ class StoreSession : public ::testing::Test {
   fs::path folder(const std::string& id) const { return dir_.path() / "sessions" / id; }
   json manifest(const std::string& id) const { return read_json(folder(id) / "session.json"); }
 
-  TempDir dir_;
+  ScratchDir dir_;
   Fakes fakes_;
   std::unique_ptr<SessionStore> store_;
   CalibrationInfo calibration_;
@@ -155,7 +155,7 @@ TEST_F(StoreSession, TheFinishedFolderReadsBackWithThePipelineAnywhere) {
   store_->write_session_image(id, ImageSlot::dark(), frame(50));
   store_->complete_session(id);
   // Moved away from the state directory: nothing in it may point back there.
-  TempDir elsewhere;
+  ScratchDir elsewhere;
   fs::copy(folder(id), elsewhere.path() / "copy", fs::copy_options::recursive);
   store_.reset();
   fs::remove_all(dir_.path());
@@ -366,7 +366,7 @@ TEST_F(StoreSession, ImagesWrittenFromSeveralThreadsAreAllRecorded) {
 }
 
 TEST(StoreSessionWithoutCalibration, IsRefusedWithAClearMessage) {
-  TempDir dir;
+  ScratchDir dir;
   Fakes fakes;
   auto store = SessionStore::open(dir.path(), fakes.options());
   try {

@@ -25,7 +25,7 @@ TEST(StoreSpace, EstimatesFramesAndMapsAtTwoBytesAPixelPlusTheMargin) {
 }
 
 TEST(StoreSpace, TheSessionEstimateCountsItsImagesTheCalibrationsAndTheMaps) {
-  TempDir dir;
+  ScratchDir dir;
   Fakes fakes;
   auto store = SessionStore::open(dir.path(), fakes.options());
   // 8 targets, a dark frame, 10 calibration images that may need copying, 15 map planes.
@@ -41,7 +41,7 @@ class StoreSpaceCheck : public ::testing::Test {
     make_calibration(*store_);
   }
 
-  TempDir dir_;
+  ScratchDir dir_;
   Fakes fakes_;
   std::unique_ptr<SessionStore> store_;
 };

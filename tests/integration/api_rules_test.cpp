@@ -37,7 +37,7 @@ class ApiRules : public ::testing::Test {
 
   std::string host() const { return "127.0.0.1:" + std::to_string(bench_.rig().port); }
 
-  TempDir token_dir_{"horizon-it-token"};
+  ScratchDir token_dir_{"horizon-it-token"};
   BenchDaemon bench_;
 };
 
@@ -119,7 +119,7 @@ TEST_F(ApiRules, DeleteWithoutABodyNeedsNoContentLength) {
 // listen there or be reached, whatever the daemon does.
 TEST(ApiListen, BeyondLoopbackWithoutATokenFileIsRefused) {
   run_or_fail([&] {
-    const TempDir dir("horizon-it-listen");
+    const ScratchDir dir("horizon-it-listen");
     const RigFiles rig = write_rig(dir.path(), RigOptions{});
     const ProgramRun run =
         run_program({horizond_binary().string(), "--config", rig.config.string(), "--state-dir",

@@ -41,7 +41,7 @@ class BenchDaemon {
   fs::path session(const std::string& id) const;
 
  private:
-  TempDir dir_;
+  ScratchDir dir_;
   RigOptions options_;
   RigFiles rig_;
   std::unique_ptr<DaemonProcess> daemon_;

@@ -12,7 +12,6 @@
 
 #include <cstring>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -109,25 +108,6 @@ fs::path horizon_binary() {
   return HORIZON_HORIZON_BINARY;
 }
 
-TempDir::TempDir(const std::string& prefix) {
-  std::random_device random;
-  for (int attempt = 0; attempt < 16; ++attempt) {
-    const fs::path candidate =
-        fs::temp_directory_path() /
-        (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(random() % 1000000));
-    if (fs::create_directory(candidate)) {
-      path_ = candidate;
-      return;
-    }
-  }
-  throw std::runtime_error("cannot make a temporary folder for " + prefix);
-}
-
-TempDir::~TempDir() {
-  std::error_code ignored;  // a folder that cannot go is left for tmpfiles
-  fs::remove_all(path_, ignored);
-}
-
 nlohmann::json sim_rig_json(const RigOptions& options, const RigFiles& files) {
   nlohmann::json rig = read_json(source_dir() / "config" / "rig.sim.json");
   rig["name"] = "integration test bench";
@@ -215,7 +195,7 @@ bool wait_relay_on(const fs::path& state_file, int channel, std::chrono::millise
 }
 
 ProgramRun run_program(const std::vector<std::string>& argv, std::chrono::milliseconds timeout) {
-  const TempDir scratch("horizon-it-run");
+  const ScratchDir scratch("horizon-it-run");
   const fs::path log = scratch.path() / "output.txt";
   const Clock::time_point start = Clock::now();
   const pid_t pid = spawn(argv, log);

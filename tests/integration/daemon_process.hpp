@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "scratch_dir.hpp"
+
 namespace horizon::integration {
 
 namespace fs = std::filesystem;
@@ -22,19 +24,7 @@ namespace fs = std::filesystem;
 fs::path horizond_binary();
 fs::path horizon_binary();
 
-// A fresh folder under the system's temporary folder, removed with all it
-// holds when the object goes.
-class TempDir {
- public:
-  explicit TempDir(const std::string& prefix = "horizon-it");
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using horizon::testing::ScratchDir;
 
 // What a test changes on the example sim rig (config/rig.sim.json). Small
 // frames and short but real settle and exposure times keep the suite fast,

@@ -95,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(
 // naming the board, rather than serving a bench that cannot switch its lamps.
 TEST(BoardNotFound, HorizondExitsOneNamingTheBoard) {
   run_or_fail([&] {
-    const TempDir dir("horizon-it-noboard");
+    const ScratchDir dir("horizon-it-noboard");
     RigOptions options;
     options.relays_backend = "usb-hid";
     const RigFiles rig = write_rig(dir.path(), options);

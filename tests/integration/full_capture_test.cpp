@@ -62,7 +62,7 @@ TEST(FullCapture, CalibrationAndCaptureThroughTheApiComplete) {
 TEST(FullCapture, MapsAreByteIdenticalToSynthThenProcess) {
   run_or_fail([&] {
     const PreparedBench& bench = prepared_bench();
-    const TempDir dir("horizon-it-offline");
+    const ScratchDir dir("horizon-it-offline");
     const RigFiles rig = write_rig(dir.path(), bench.options);
     const fs::path synthetic = dir.path() / "synthetic";
     const fs::path maps = dir.path() / "maps";

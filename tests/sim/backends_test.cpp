@@ -11,6 +11,7 @@
 #include "horizon/sim/session_render.hpp"
 #include "horizon/sim/sim_camera.hpp"
 #include "horizon/sim/sim_relay_bank.hpp"
+#include "scratch_dir.hpp"
 #include "sim_test_support.hpp"
 
 namespace horizon::sim {
@@ -28,20 +29,7 @@ std::shared_ptr<SimBench> small_bench() {
   return std::make_shared<SimBench>(params);
 }
 
-class TempDir {
- public:
-  TempDir()
-      : path_(std::filesystem::temp_directory_path() /
-              ("horizon-sim-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++))) {
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  static inline int counter_ = 0;
-  std::filesystem::path path_;
-};
+using horizon::testing::ScratchDir;
 
 double mean_of(const drivers::Frame& frame) {
   return cv::mean(frame.image)[0] / 65535.0;
@@ -86,7 +74,7 @@ TEST(SimRelayBank, SwitchesTheBenchLamps) {
 // A new process (here: a new object) sees the lamp a killed one left on, and
 // all_off() clears it in the file too.
 TEST(SimRelayBank, StateFileOutlivesTheProcess) {
-  const TempDir dir;
+  const ScratchDir dir;
   const auto file = dir.path() / "relays.json";
   {
     SimRelayBank first({8, file, {}});
@@ -105,7 +93,7 @@ TEST(SimRelayBank, StateFileOutlivesTheProcess) {
 }
 
 TEST(SimRelayBank, StateFileFolderIsCreatedAndGarbageIsAFault) {
-  const TempDir dir;
+  const ScratchDir dir;
   const auto file = dir.path() / "state" / "relays.json";
   SimRelayBank relays({8, file, {}});
   relays.set(1, true);

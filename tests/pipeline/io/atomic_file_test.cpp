@@ -16,14 +16,14 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 TEST(AtomicFile, WritesTheBytesAndLeavesNoTemporaryFile) {
-  TempFolder folder;
+  ScratchDir folder;
   write_file_atomically(folder / "a.json", std::string_view("{\"x\": 1}\n"));
   EXPECT_EQ(read_text(folder / "a.json"), "{\"x\": 1}\n");
   EXPECT_THAT(list_files(folder.path()), ElementsAre("a.json"));
 }
 
 TEST(AtomicFile, ReplacesAnExistingFile) {
-  TempFolder folder;
+  ScratchDir folder;
   write_text(folder / "a.bin", "old contents, longer than the new ones");
   const std::vector<unsigned char> bytes{0, 1, 2, 255};
   write_file_atomically(folder / "a.bin", bytes);
@@ -32,7 +32,7 @@ TEST(AtomicFile, ReplacesAnExistingFile) {
 }
 
 TEST(AtomicFile, AFailedRenameLeavesTheTargetAndNoTemporaryFile) {
-  TempFolder folder;
+  ScratchDir folder;
   // A non-empty folder in the way: the data is written, the rename fails.
   fs::create_directory(folder / "in-the-way");
   write_text(folder / "in-the-way/keep.txt", "kept");
@@ -47,7 +47,7 @@ TEST(AtomicFile, AFailedRenameLeavesTheTargetAndNoTemporaryFile) {
 }
 
 TEST(AtomicFile, AMissingFolderIsAnErrorNamingTheFile) {
-  TempFolder folder;
+  ScratchDir folder;
   try {
     write_file_atomically(folder / "no/such/a.txt", std::string_view("x"));
     FAIL() << "wrote into a folder that does not exist";

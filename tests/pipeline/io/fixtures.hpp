@@ -12,22 +12,11 @@
 
 #include "horizon/pipeline/io/maps.hpp"
 #include "horizon/pipeline/io/session.hpp"
+#include "scratch_dir.hpp"
 
 namespace horizon::pipeline::testing {
 
-// A fresh folder under the system temp dir, removed with its contents.
-class TempFolder {
- public:
-  TempFolder();
-  ~TempFolder();
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
+using horizon::testing::ScratchDir;
 
 inline const cv::Size kTinySize{16, 12};
 

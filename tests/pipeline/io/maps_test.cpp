@@ -38,7 +38,7 @@ std::vector<FormatProblem> read_problems(const fs::path& folder) {
 }
 
 TEST(MapsRoundTrip, ValuesSurviveWithinTheQuantisation) {
-  TempFolder folder;
+  ScratchDir folder;
   const Maps maps = tiny_maps();
   write_maps(folder.path(), maps);
   const Maps read = read_maps(folder.path());
@@ -63,8 +63,8 @@ TEST(MapsRoundTrip, ValuesSurviveWithinTheQuantisation) {
 }
 
 TEST(MapsRoundTrip, ASecondWriteGivesByteIdenticalFiles) {
-  TempFolder first;
-  TempFolder second;
+  ScratchDir first;
+  ScratchDir second;
   write_maps(first.path(), tiny_maps());
   write_maps(second.path(), read_maps(first.path()));
   const auto files = list_files(first.path());
@@ -75,8 +75,8 @@ TEST(MapsRoundTrip, ASecondWriteGivesByteIdenticalFiles) {
 }
 
 TEST(MapsRoundTrip, UnknownKeysAreKeptOnRewrite) {
-  TempFolder first;
-  TempFolder second;
+  ScratchDir first;
+  ScratchDir second;
   write_maps(first.path(), tiny_maps());
   edit_json(first / "maps.json", [](json& maps) {
     maps["note"] = "bench 2";
@@ -89,7 +89,7 @@ TEST(MapsRoundTrip, UnknownKeysAreKeptOnRewrite) {
 }
 
 TEST(MapsEncoding, FollowsTheDesignFormulas) {
-  TempFolder folder;
+  ScratchDir folder;
   Maps maps = tiny_maps();
   maps.directions.resize(1);
   maps.directions[0].elevation_deg.setTo(30.0f);
@@ -113,7 +113,7 @@ TEST(MapsEncoding, FollowsTheDesignFormulas) {
 }
 
 TEST(MapsWrite, RefusesBadMapsBeforeWritingAnything) {
-  TempFolder parent;
+  ScratchDir parent;
   Maps maps = tiny_maps();
   maps.directions[1].elevation_deg.at<float>(2, 2) = std::numeric_limits<float>::quiet_NaN();
   maps.albedo = cv::Mat(cv::Size(4, 4), CV_32FC1, cv::Scalar(0.5));
@@ -146,7 +146,7 @@ class MapsErrors : public ::testing::Test {
   void edit(const std::function<void(json&)>& change) { edit_json(folder / "maps.json", change); }
   std::vector<FormatProblem> problems() const { return read_problems(folder.path()); }
 
-  TempFolder folder;
+  ScratchDir folder;
 };
 
 TEST_F(MapsErrors, MissingMapsJson) {

@@ -42,7 +42,7 @@ class SessionErrors : public ::testing::Test {
   }
   std::vector<FormatProblem> problems() const { return check_session(folder.path()); }
 
-  TempFolder folder;
+  ScratchDir folder;
 };
 
 TEST_F(SessionErrors, ASoundFolderHasNoProblems) {
@@ -183,7 +183,7 @@ TEST_F(SessionErrors, AbsolutePath) {
 }
 
 TEST_F(SessionErrors, SymlinkLeadingOutside) {
-  TempFolder outside;
+  ScratchDir outside;
   fs::copy_file(folder / "target/N.png", outside / "N.png");
   fs::remove(folder / "target/N.png");
   fs::create_symlink(outside / "N.png", folder / "target/N.png");

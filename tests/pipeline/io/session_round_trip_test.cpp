@@ -26,7 +26,7 @@ void expect_same_images(const SessionImages& expected, const SessionImages& actu
 }
 
 TEST(SessionRoundTrip, WriteThenReadGivesTheSameManifestAndPixels) {
-  TempFolder folder;
+  ScratchDir folder;
   const SessionImages images = tiny_images();
   const SessionManifest written = write_session(folder.path(), tiny_manifest(), images);
   const Session read = read_session(folder.path());
@@ -36,7 +36,7 @@ TEST(SessionRoundTrip, WriteThenReadGivesTheSameManifestAndPixels) {
 }
 
 TEST(SessionRoundTrip, WritesTheDesignLayoutWithChecksumsOfTheBytesOnDisk) {
-  TempFolder folder;
+  ScratchDir folder;
   const SessionManifest written = write_session(folder.path(), tiny_manifest(), tiny_images());
   EXPECT_EQ(written.white.at("NE").file, "white/NE.png");
   EXPECT_EQ(written.target.at("SW").file, "target/SW.png");
@@ -48,7 +48,7 @@ TEST(SessionRoundTrip, WritesTheDesignLayoutWithChecksumsOfTheBytesOnDisk) {
 }
 
 TEST(SessionRoundTrip, EightBitImagesStayEightBit) {
-  TempFolder folder;
+  ScratchDir folder;
   SessionImages images = tiny_images();
   for (auto& [lamp, image] : images.target)
     image.convertTo(image, CV_8U, 1.0 / 256);
@@ -59,8 +59,8 @@ TEST(SessionRoundTrip, EightBitImagesStayEightBit) {
 }
 
 TEST(SessionRoundTrip, UnknownKeysAtEveryLevelAreKeptOnRewrite) {
-  TempFolder first;
-  TempFolder second;
+  ScratchDir first;
+  ScratchDir second;
   write_session(first.path(), tiny_manifest(), tiny_images());
   edit_json(first / "session.json", [](nlohmann::json& session) {
     session["operator"] = "kim";
@@ -79,8 +79,8 @@ TEST(SessionRoundTrip, UnknownKeysAtEveryLevelAreKeptOnRewrite) {
 }
 
 TEST(SessionRoundTrip, ASecondWriteGivesByteIdenticalFiles) {
-  TempFolder first;
-  TempFolder second;
+  ScratchDir first;
+  ScratchDir second;
   write_session(first.path(), tiny_manifest(), tiny_images());
   const Session read = read_session(first.path());
   write_session(second.path(), read.manifest, read.images);
@@ -91,7 +91,7 @@ TEST(SessionRoundTrip, ASecondWriteGivesByteIdenticalFiles) {
 }
 
 TEST(SessionRoundTrip, HomographyGeometryAndSrgbResponseRoundTrip) {
-  TempFolder folder;
+  ScratchDir folder;
   SessionManifest manifest = tiny_manifest();
   manifest.geometry.checkerboard.reset();
   manifest.geometry.homography_px_to_mm = cv::Matx33d(0.1, 0, -80, 0, -0.1, 60, 0, 0, 1);
@@ -108,7 +108,7 @@ TEST(SessionRoundTrip, HomographyGeometryAndSrgbResponseRoundTrip) {
 }
 
 TEST(SessionRoundTrip, SixteenBitTiffImagesAreRead) {
-  TempFolder folder;
+  ScratchDir folder;
   write_session(folder.path(), tiny_manifest(), tiny_images());
   std::vector<unsigned char> tiff;
   const cv::Mat image = tiny_images().target.at("W");
@@ -120,8 +120,8 @@ TEST(SessionRoundTrip, SixteenBitTiffImagesAreRead) {
 }
 
 TEST(SessionRoundTrip, IncrementalWritesMakeTheSameFolder) {
-  TempFolder whole;
-  TempFolder incremental;
+  ScratchDir whole;
+  ScratchDir incremental;
   const SessionImages images = tiny_images();
   const SessionManifest written = write_session(whole.path(), tiny_manifest(), images);
   SessionManifest manifest = tiny_manifest();
@@ -138,7 +138,7 @@ TEST(SessionRoundTrip, IncrementalWritesMakeTheSameFolder) {
 }
 
 TEST(SessionWrite, RefusesBadInputBeforeWritingAnything) {
-  TempFolder parent;
+  ScratchDir parent;
   const fs::path folder = parent / "session";
   SessionManifest manifest = tiny_manifest();
   manifest.state = "done";
@@ -161,7 +161,7 @@ TEST(SessionWrite, RefusesBadInputBeforeWritingAnything) {
 }
 
 TEST(SessionWrite, RefusesAManifestEntryWithoutItsImage) {
-  TempFolder folder;
+  ScratchDir folder;
   SessionManifest manifest = tiny_manifest();
   manifest.target["N"] = ImageRef{"elsewhere/N.png", ""};
   SessionImages images = tiny_images();
@@ -183,7 +183,7 @@ TEST(SessionWrite, RefusesAManifestEntryWithoutItsImage) {
 }
 
 TEST(SessionWrite, RefusesTextThatIsNotUtf8) {
-  TempFolder folder;
+  ScratchDir folder;
   SessionManifest manifest = tiny_manifest();
   manifest.id = "bad \xff id";
   try {
@@ -196,7 +196,7 @@ TEST(SessionWrite, RefusesTextThatIsNotUtf8) {
 }
 
 TEST(SessionWrite, AnUnfinishedSessionMayLackTargets) {
-  TempFolder folder;
+  ScratchDir folder;
   SessionManifest manifest = tiny_manifest();
   manifest.state = "interrupted";
   SessionImages images = tiny_images();

@@ -22,7 +22,7 @@ TEST(Sha256, MatchesTheStandardTestVector) {
 }
 
 TEST(Sha256, OfAFileIsOfItsBytes) {
-  TempFolder folder;
+  ScratchDir folder;
   std::string large(200000, 'x');  // more than one read chunk
   large += "abc";
   write_text(folder / "large.bin", large);
@@ -32,7 +32,7 @@ TEST(Sha256, OfAFileIsOfItsBytes) {
 }
 
 TEST(Sha256, AMissingFileThrowsNamingIt) {
-  TempFolder folder;
+  ScratchDir folder;
   EXPECT_THROW(sha256_file(folder / "absent.bin"), std::system_error);
 }
 

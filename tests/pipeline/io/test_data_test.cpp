@@ -41,7 +41,7 @@ TEST(CheckedInTestData, TinySessionIsWhatTheFixturesGenerate) {
     fs::remove_all(checked_in);
     write_session(checked_in, tiny_manifest(), tiny_images());
   }
-  TempFolder fresh;
+  ScratchDir fresh;
   write_session(fresh.path(), tiny_manifest(), tiny_images());
   const Session expected = read_session(fresh.path());
   const Session actual = read_session(checked_in);
@@ -58,7 +58,7 @@ TEST(CheckedInTestData, TinyMapsAreWhatTheFixturesGenerate) {
     fs::remove_all(checked_in);
     write_maps(checked_in, tiny_maps());
   }
-  TempFolder fresh;
+  ScratchDir fresh;
   write_maps(fresh.path(), tiny_maps());
   const Maps expected = read_maps(fresh.path());
   const Maps actual = read_maps(checked_in);

@@ -3,25 +3,10 @@
 
 #include <cmath>
 
+#include "horizon/rig/session_camera.hpp"
 #include "sequencer_job.hpp"
 
 namespace horizon::daemon {
-
-namespace {
-
-pipeline::Response response_of(config::ResponseKind kind) {
-  switch (kind) {
-    case config::ResponseKind::Srgb:
-      return pipeline::Response::Srgb;
-    case config::ResponseKind::Gamma:
-      return pipeline::Response::Gamma;
-    case config::ResponseKind::Linear:
-      break;
-  }
-  return pipeline::Response::Linear;
-}
-
-}  // namespace
 
 SequencerSettings sequencer_settings(const config::RigConfig& rig) {
   const config::CaptureConfig& capture = rig.capture;
@@ -45,10 +30,7 @@ pipeline::SessionManifest session_manifest_of(const config::RigConfig& rig) {
     manifest.lamps.push_back({name, cv::Vec3d(p[0], p[1], p[2])});
   }
   const config::CameraConfig& camera = rig.camera;
-  manifest.camera = {{response_of(camera.response.kind), camera.response.gamma},
-                     camera.black_level,
-                     camera.exposure_us,
-                     camera.gain};
+  manifest.camera = rig::session_camera_of(camera, camera.exposure_us, camera.gain);
   const config::CheckerboardConfig& board = rig.capture.checkerboard;
   pipeline::CheckerboardGeometry geometry;
   geometry.inner_cols = board.inner_cols;

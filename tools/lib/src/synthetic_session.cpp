@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "horizon/pipeline/io/sha256.hpp"
+#include "horizon/rig/session_camera.hpp"
 #include "horizon/sim/bench.hpp"
 
 namespace horizon::tools {
@@ -25,18 +26,6 @@ std::string utc_now(const char* format) {
   char text[32];
   std::strftime(text, sizeof text, format, &utc);
   return text;
-}
-
-pipeline::Response response_of(config::ResponseKind kind) {
-  switch (kind) {
-    case config::ResponseKind::Srgb:
-      return pipeline::Response::Srgb;
-    case config::ResponseKind::Gamma:
-      return pipeline::Response::Gamma;
-    case config::ResponseKind::Linear:
-      break;
-  }
-  return pipeline::Response::Linear;
 }
 
 // Beyond the maps format: the height and the true shadow masks per lamp.
@@ -66,10 +55,7 @@ pipeline::SessionManifest synthetic_manifest(const drivers::SimRig& rig,
   for (const sim::SimLamp& lamp : rig.bench.render.lamps) {
     manifest.lamps.push_back({lamp.name, lamp.position_mm});
   }
-  manifest.camera = {{response_of(camera.response.kind), camera.response.gamma},
-                     camera.black_level,
-                     rig.exposure.exposure_us,
-                     rig.exposure.gain};
+  manifest.camera = rig::session_camera_of(camera, rig.exposure.exposure_us, rig.exposure.gain);
   const sim::CheckerboardTarget& board = rig.bench.checkerboard;
   pipeline::CheckerboardGeometry geometry;
   geometry.inner_cols = board.inner_cols;

@@ -8,16 +8,18 @@ target_link_libraries(horizon_pipeline
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto Threads::Threads horizon_warnings)
 
-# The per-pixel loops over the eight lamps are where the pipeline's time goes;
-# -O3 lets GCC vectorise them (RelWithDebInfo otherwise builds with -O2), and the
-# integration baseline's per-pixel passes and sweeps. Only for those files:
-# GCC 12 gives false -Wrestrict warnings in <string> at -O3.
-set_source_files_properties(src/normals.cpp src/reference.cpp
-                            src/integrate.cpp src/height_horizons.cpp PROPERTIES
+# -O3 lets GCC vectorise the per-pixel loops (RelWithDebInfo otherwise builds
+# with -O2): the integration baseline's passes and sweeps here, the loops over
+# the eight lamps below. Only for those files: GCC 12 gives false -Wrestrict
+# warnings in <string> at -O3.
+set_source_files_properties(src/integrate.cpp src/height_horizons.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>")
 
-# Shadow detection's first pass computes every pixel's lamp direction (a
-# square root and three divides) in a branch-free loop; -fno-math-errno lets
-# GCC vectorise its sqrt (errno is never read; no result changes).
-set_source_files_properties(src/shadow_first_pass.cpp PROPERTIES
+# Shadow detection's first pass, the reference correction and the normals
+# compute every pixel's lamp direction (a square root and divides) in
+# branch-free loops (src/lamp_rows.hpp); -fno-math-errno lets GCC vectorise
+# their sqrt (errno is never read; no result changes).
+set_source_files_properties(src/shadow_first_pass.cpp src/reference.cpp src/normals.cpp
+                            src/normals_batch.cpp
+                            PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3;-fno-math-errno>")

@@ -1,185 +1,34 @@
 #include "horizon/pipeline/normals.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
-#include <cmath>
+#include <memory>
 #include <stdexcept>
 
-#include "horizon/pipeline/geometry.hpp"
+#include "lamp_rows.hpp"
+#include "normals_batch.hpp"
 
 namespace horizon::pipeline {
 namespace {
 
-constexpr int kMaxLamps = 8;
-
-// One pixel's observations, structure-of-arrays so the per-lamp loops stay
-// simple for the compiler. Lamp k is in a set when bit k of the mask is set.
-struct PixelSamples {
-  int count = 0;
-  std::array<float, kMaxLamps> lx{}, ly{}, lz{};  // unit direction to each lamp
-  std::array<float, kMaxLamps> value{};
-  unsigned usable = 0;  // trusted: reference fine, nothing clipped
-};
-
-bool has(unsigned mask, int k) {
-  return ((mask >> k) & 1u) != 0;
-}
-
-// A symmetric 3x3 matrix by its six distinct entries.
-struct Sym3 {
-  float xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-};
-
-struct Fit {
-  float gx = 0, gy = 0, gz = 0;  // albedo * normal
-  Sym3 a_inv;  // inverse of the normal-equation matrix, for leave-one-out predictions
-  bool ok = false;
-
-  float albedo() const { return std::sqrt(gx * gx + gy * gy + gz * gz); }
-  float predict(const PixelSamples& s, int k) const {
-    return s.lx[k] * gx + s.ly[k] * gy + s.lz[k] * gz;
-  }
-  // l^T A^-1 l: how much lamp k's own value decides the fit (1: entirely).
-  float leverage(const PixelSamples& s, int k) const {
-    const float x = s.lx[k], y = s.ly[k], z = s.lz[k];
-    const Sym3& m = a_inv;
-    return m.xx * x * x + m.yy * y * y + m.zz * z * z +
-           2.0f * (m.xy * x * y + m.xz * x * z + m.yz * y * z);
-  }
-};
-
-// The inverse by cofactors; false when near singular (the used lamps'
-// directions nearly coplanar).
-bool invert(const Sym3& a, Sym3& inv) {
-  const float c_xx = a.yy * a.zz - a.yz * a.yz;
-  const float c_xy = a.xz * a.yz - a.xy * a.zz;
-  const float c_xz = a.xy * a.yz - a.xz * a.yy;
-  const float det = a.xx * c_xx + a.xy * c_xy + a.xz * c_xz;
-  if (std::abs(det) < 1e-6f)
-    return false;
-  const float r = 1.0f / det;
-  inv = {c_xx * r,
-         c_xy * r,
-         c_xz * r,
-         (a.xx * a.zz - a.xz * a.xz) * r,
-         (a.xz * a.xy - a.xx * a.yz) * r,
-         (a.xx * a.yy - a.xy * a.xy) * r};
-  return true;
-}
-
-// Least squares of l_k . g = I_k over the used lamps, through the 3x3 normal
-// equations. Unused lamps enter with weight 0, which keeps the loop branch-free.
-Fit solve(const PixelSamples& s, unsigned used) {
-  Sym3 a;
-  float bx = 0, by = 0, bz = 0;
-  for (int k = 0; k < s.count; ++k) {
-    const float w = has(used, k) ? 1.0f : 0.0f;
-    const float x = w * s.lx[k], y = w * s.ly[k], z = w * s.lz[k];
-    a.xx += x * s.lx[k];
-    a.xy += x * s.ly[k];
-    a.xz += x * s.lz[k];
-    a.yy += y * s.ly[k];
-    a.yz += y * s.lz[k];
-    a.zz += z * s.lz[k];
-    bx += x * s.value[k];
-    by += y * s.value[k];
-    bz += z * s.value[k];
-  }
-  Fit fit;
-  if (!invert(a, fit.a_inv))
-    return fit;
-  const Sym3& m = fit.a_inv;
-  fit.gx = m.xx * bx + m.xy * by + m.xz * bz;
-  fit.gy = m.xy * bx + m.yy * by + m.yz * bz;
-  fit.gz = m.xz * bx + m.yz * by + m.zz * bz;
-  fit.ok = fit.gz > 0.0f;
-  return fit;
-}
-
-// The used lamp that most contradicts the fit, or -1: one seen at a grazing
-// angle, else the one darkest relative to what the other lamps predict for it
-// (its leave-one-out prediction, so a shadowed lamp cannot hide by pulling the
-// fit toward itself) if that is below the ratio.
-int worst_lamp(const PixelSamples& s, unsigned used, const Fit& fit, const NormalParams& params) {
-  const float grazing = static_cast<float>(params.min_cosine) * fit.albedo();
-  int worst = -1;
-  float worst_ratio = static_cast<float>(params.shadow_ratio);
-  for (int k = 0; k < s.count; ++k) {
-    if (!has(used, k))
-      continue;
-    const float predicted = fit.predict(s, k);
-    if (predicted <= grazing)
-      return k;
-    const float leverage = fit.leverage(s, k);
-    if (leverage > 0.99f)
-      continue;  // no other lamps constrain this one
-    const float predicted_by_others = s.value[k] - (s.value[k] - predicted) / (1.0f - leverage);
-    if (predicted_by_others <= 0.0f)
-      continue;
-    const float ratio = s.value[k] / predicted_by_others;
-    if (ratio < worst_ratio) {
-      worst_ratio = ratio;
-      worst = k;
-    }
-  }
-  return worst;
-}
-
-// Trusted lamps brighter than a fraction of the pixel's brightest.
-unsigned initial_selection(const PixelSamples& s, const NormalParams& params) {
-  float brightest = 0.0f;
-  for (int k = 0; k < s.count; ++k) {
-    if (has(s.usable, k))
-      brightest = std::max(brightest, s.value[k]);
-  }
-  const float floor = static_cast<float>(params.shadow_fraction) * brightest;
-  unsigned used = 0;
-  for (int k = 0; k < s.count; ++k) {
-    if (has(s.usable, k) && s.value[k] > floor)
-      used |= 1u << k;
-  }
-  return used;
-}
-
-struct PixelResult {
-  Fit fit;
-  unsigned used = 0;
-  float residual = 0.0f;
-};
-
-float relative_rms(const PixelSamples& s, unsigned used, const Fit& fit) {
-  float sum = 0.0f;
-  for (int k = 0; k < s.count; ++k) {
-    if (!has(used, k))
-      continue;
-    const float error = s.value[k] - fit.predict(s, k);
-    sum += error * error;
-  }
-  return std::sqrt(sum / static_cast<float>(std::popcount(used))) / fit.albedo();
-}
-
-PixelResult fit_pixel(const PixelSamples& s, const NormalParams& params) {
-  PixelResult result;
-  result.used = initial_selection(s, params);
-  while (std::popcount(result.used) >= params.min_lamps) {
-    result.fit = solve(s, result.used);
-    if (!result.fit.ok)
-      return result;
-    const int worst = worst_lamp(s, result.used, result.fit, params);
-    if (worst < 0)
-      break;
-    result.used &= ~(1u << worst);
-    result.fit.ok = false;
-  }
-  if (result.fit.ok)
-    result.residual = relative_rms(s, result.used, result.fit);
-  return result;
-}
+using detail::kBatchPixels;
+using detail::kMaxLamps;
+using detail::PixelBatch;
 
 NormalMaps allocate(cv::Size size) {
   return {cv::Mat(size, CV_32FC3), cv::Mat(size, CV_32FC1), cv::Mat(size, CV_8UC1),
           cv::Mat(size, CV_8UC1),  cv::Mat(size, CV_32FC1), cv::Mat(size, CV_8UC1)};
 }
+
+// A tile: up to kBatchPixels pixels of one row, with their fits, and the
+// batch the pixels that dropped a lamp are gathered into for the next fit.
+struct Tile {
+  PixelBatch pixels;
+  PixelBatch retry;
+  int retry_from[kBatchPixels];  // the tile index of each retried pixel
+  float x_mm[kBatchPixels], y_mm[kBatchPixels];
+};
 
 // Output row pointers, so storing a pixel is a handful of writes.
 struct OutputRow {
@@ -198,21 +47,8 @@ struct OutputRow {
         residual(out.residual.ptr<float>(row)),
         valid(out.valid.ptr<uchar>(row)) {}
 
-  void store(int col, const PixelResult& r) const {
-    if (!r.fit.ok) {
-      normals[col] = cv::Vec3f();
-      albedo[col] = residual[col] = 0.0f;
-      lamps_used[col] = lamp_bits[col] = valid[col] = 0;
-      return;
-    }
-    const float rho = r.fit.albedo();
-    normals[col] = cv::Vec3f(r.fit.gx / rho, r.fit.gy / rho, r.fit.gz / rho);
-    albedo[col] = rho;
-    lamps_used[col] = static_cast<uchar>(std::popcount(r.used));
-    lamp_bits[col] = static_cast<uchar>(r.used);
-    residual[col] = r.residual;
-    valid[col] = 255;
-  }
+  // The tile's pixels from column col0 on.
+  void store(int col0, const Tile& tile) const;
 };
 
 void check_inputs(const std::vector<CorrectedImage>& images, const std::vector<cv::Vec3d>& lamps) {
@@ -226,20 +62,107 @@ void check_inputs(const std::vector<CorrectedImage>& images, const std::vector<c
   }
 }
 
-void gather(const std::vector<cv::Vec3d>& lamps_mm, const cv::Point2d& p,
-            const std::array<const float*, kMaxLamps>& value,
-            const std::array<const uchar*, kMaxLamps>& valid, int col, PixelSamples& s) {
-  s.usable = 0;
-  for (int k = 0; k < s.count; ++k) {
-    const cv::Vec3f l =
-        lamp_ray(lamps_mm[k], static_cast<float>(p.x), static_cast<float>(p.y)).direction;
-    s.lx[k] = l[0];
-    s.ly[k] = l[1];
-    s.lz[k] = l[2];
-    s.value[k] = value[k][col];
-    if (valid[k][col] != 0)
-      s.usable |= 1u << k;
+void OutputRow::store(int col0, const Tile& tile) const {
+  const PixelBatch& b = tile.pixels;
+  for (int i = 0; i < b.size; ++i) {
+    const int col = col0 + i;
+    if (b.ok[i] == 0) {
+      normals[col] = cv::Vec3f();
+      albedo[col] = residual[col] = 0.0f;
+      lamps_used[col] = lamp_bits[col] = valid[col] = 0;
+      continue;
+    }
+    normals[col] = cv::Vec3f(b.nx[i], b.ny[i], b.nz[i]);
+    albedo[col] = b.albedo[i];
+    lamps_used[col] = static_cast<uchar>(std::popcount(b.used[i]));
+    lamp_bits[col] = static_cast<uchar>(b.used[i]);
+    residual[col] = b.residual[i];
+    valid[col] = 255;
   }
+}
+
+struct RowInputs {
+  std::array<const float*, kMaxLamps> value{};
+  std::array<const uchar*, kMaxLamps> valid{};
+};
+
+void load_tile(const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+               const RowInputs& in, int row, int col0, int count, Tile& tile) {
+  PixelBatch& b = tile.pixels;
+  b.size = count;
+  detail::row_world_positions(px_to_mm, row, col0, count, tile.x_mm, tile.y_mm);
+  for (int i = 0; i < count; ++i)
+    b.usable[i] = 0;
+  for (size_t k = 0; k < lamps_mm.size(); ++k) {
+    detail::row_lamp_directions(lamps_mm[k], tile.x_mm, tile.y_mm, count, b.lx[k], b.ly[k],
+                                b.lz[k]);
+    const float* value = in.value[k] + col0;
+    const uchar* valid = in.valid[k] + col0;
+    for (int i = 0; i < count; ++i) {
+      b.value[k][i] = value[i];
+      b.usable[i] |= valid[i] != 0 ? 1u << k : 0u;
+    }
+  }
+}
+
+// After a fit of `batch` (tile indices in `from`, or the tile itself when
+// null): a pixel with no contradicting lamp is done, one with a lamp to drop
+// goes to the retry list if enough lamps remain; the others get no normal.
+// Returns the retry list's length.
+int settle(Tile& tile, const PixelBatch& batch, const int* from, int min_lamps, int* retry) {
+  PixelBatch& t = tile.pixels;
+  int retries = 0;
+  for (int j = 0; j < batch.size; ++j) {
+    const int i = from ? from[j] : j;
+    const bool fitted = std::popcount(batch.used[j]) >= min_lamps && batch.ok[j] != 0;
+    t.ok[i] = fitted && batch.worst[j] < 0 ? 1 : 0;
+    if (!fitted)
+      continue;
+    if (batch.worst[j] < 0) {
+      t.gx[i] = batch.gx[j];
+      t.gy[i] = batch.gy[j];
+      t.gz[i] = batch.gz[j];
+      continue;
+    }
+    t.used[i] = batch.used[j] & ~(1u << batch.worst[j]);
+    if (std::popcount(t.used[i]) >= min_lamps)
+      retry[retries++] = i;
+  }
+  return retries;
+}
+
+void gather_retries(Tile& tile, int count) {
+  const PixelBatch& t = tile.pixels;
+  PixelBatch& r = tile.retry;
+  r.size = count;
+  for (int k = 0; k < kMaxLamps; ++k) {
+    for (int j = 0; j < count; ++j) {
+      const int i = tile.retry_from[j];
+      r.lx[k][j] = t.lx[k][i];
+      r.ly[k][j] = t.ly[k][i];
+      r.lz[k][j] = t.lz[k][i];
+      r.value[k][j] = t.value[k][i];
+    }
+  }
+  for (int j = 0; j < count; ++j)
+    r.used[j] = t.used[tile.retry_from[j]];
+}
+
+// Fit, drop the lamp that most contradicts the fit, fit again (the
+// selection of docs/pipeline.md, stage 3): every pixel's first fit at once,
+// then the pixels that dropped a lamp, gathered, until none is left.
+void fit_tile(Tile& tile, const detail::FitLimits& limits, int min_lamps) {
+  detail::select_initial_lamps(tile.pixels, limits);
+  detail::fit_used_lamps(tile.pixels);
+  detail::find_worst_lamps(tile.pixels, limits);
+  int retries = settle(tile, tile.pixels, nullptr, min_lamps, tile.retry_from);
+  while (retries > 0) {
+    gather_retries(tile, retries);
+    detail::fit_used_lamps(tile.retry);
+    detail::find_worst_lamps(tile.retry, limits);
+    retries = settle(tile, tile.retry, tile.retry_from, min_lamps, tile.retry_from);
+  }
+  detail::finish_fits(tile.pixels);
 }
 
 }  // namespace
@@ -250,20 +173,24 @@ NormalMaps estimate_normals(const std::vector<CorrectedImage>& images,
   check_inputs(images, lamps_mm);
   const cv::Size size = images.front().value.size();
   NormalMaps out = allocate(size);
+  const detail::FitLimits limits{static_cast<float>(params.shadow_fraction),
+                                 static_cast<float>(params.shadow_ratio),
+                                 static_cast<float>(params.min_cosine)};
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
-    PixelSamples s;
-    s.count = static_cast<int>(images.size());
-    std::array<const float*, kMaxLamps> value{};
-    std::array<const uchar*, kMaxLamps> valid{};
+    // Value-initialised: the lamps beyond the session's count stay zero.
+    const auto tile = std::make_unique<Tile>();
+    RowInputs in;
     for (int row = rows.start; row < rows.end; ++row) {
-      for (int k = 0; k < s.count; ++k) {
-        value[k] = images[k].value.ptr<float>(row);
-        valid[k] = images[k].valid.ptr<uchar>(row);
+      for (size_t k = 0; k < images.size(); ++k) {
+        in.value[k] = images[k].value.ptr<float>(row);
+        in.valid[k] = images[k].valid.ptr<uchar>(row);
       }
       const OutputRow out_row(out, row);
-      for (int col = 0; col < size.width; ++col) {
-        gather(lamps_mm, pixel_to_world(px_to_mm, col, row), value, valid, col, s);
-        out_row.store(col, fit_pixel(s, params));
+      for (int col = 0; col < size.width; col += kBatchPixels) {
+        load_tile(lamps_mm, px_to_mm, in, row, col, std::min(kBatchPixels, size.width - col),
+                  *tile);
+        fit_tile(*tile, limits, params.min_lamps);
+        out_row.store(col, *tile);
       }
     }
   });

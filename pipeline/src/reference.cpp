@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "horizon/pipeline/geometry.hpp"
+#include "lamp_rows.hpp"
 
 namespace horizon::pipeline {
 namespace {
@@ -54,30 +54,47 @@ struct Correction {
   cv::Matx33d px_to_mm;
 };
 
+// Pixels per run along a row: the run's scratch rows stay in L1.
+constexpr int kCorrectionRun = 256;
+
+// One run of pixels. The lookup tables are gathers, so they get a loop of
+// their own; the rest (dark frame, trust, eq. 1) is branch-free and
+// vectorises, the lamp cosine included.
+template <typename T>
+void correct_run(const T* target, const T* white, const float* dark, const float* cosine, int count,
+                 const Correction& c, float* value, uchar* valid) {
+  float target_linear[kCorrectionRun];
+  float white_linear[kCorrectionRun];
+  for (int i = 0; i < count; ++i) {
+    target_linear[i] = c.lut[target[i]];
+    white_linear[i] = c.lut[white[i]];
+  }
+  const int clipped = c.clipped_code;
+  for (int i = 0; i < count; ++i) {
+    const float d = dark ? dark[i] : 0.0f;
+    const float reference = white_linear[i] - d;
+    const bool trusted = reference >= c.min_reference && static_cast<int>(target[i]) < clipped &&
+                         static_cast<int>(white[i]) < clipped;
+    const float corrected = std::max(target_linear[i] - d, 0.0f) * cosine[i] / reference;
+    value[i] = trusted ? corrected : 0.0f;
+    valid[i] = trusted ? 255 : 0;
+  }
+}
+
 template <typename T>
 void correct_rows(const LampImages& in, const cv::Mat& dark, const Correction& c,
                   CorrectedImage& out) {
   cv::parallel_for_(cv::Range(0, in.target.rows), [&](const cv::Range& rows) {
+    float x_mm[kCorrectionRun], y_mm[kCorrectionRun], cosine[kCorrectionRun];
     for (int row = rows.start; row < rows.end; ++row) {
-      const T* target = in.target.ptr<T>(row);
-      const T* white = in.white.ptr<T>(row);
       const float* dark_row = dark.empty() ? nullptr : dark.ptr<float>(row);
-      float* value = out.value.ptr<float>(row);
-      uchar* valid = out.valid.ptr<uchar>(row);
-      for (int col = 0; col < in.target.cols; ++col) {
-        const float d = dark_row ? dark_row[col] : 0.0f;
-        const float reference = c.lut[white[col]] - d;
-        const bool trusted = reference >= c.min_reference && target[col] < c.clipped_code &&
-                             white[col] < c.clipped_code;
-        if (!trusted) {
-          value[col] = 0.0f;
-          valid[col] = 0;
-          continue;
-        }
-        const cv::Point2d p = pixel_to_world(c.px_to_mm, col, row);
-        const LampRay ray = lamp_ray(c.lamp_mm, static_cast<float>(p.x), static_cast<float>(p.y));
-        value[col] = std::max(c.lut[target[col]] - d, 0.0f) * ray.direction[2] / reference;
-        valid[col] = 255;
+      for (int col = 0; col < in.target.cols; col += kCorrectionRun) {
+        const int count = std::min(kCorrectionRun, in.target.cols - col);
+        detail::row_world_positions(c.px_to_mm, row, col, count, x_mm, y_mm);
+        detail::row_lamp_cosines(c.lamp_mm, x_mm, y_mm, count, cosine);
+        correct_run<T>(in.target.ptr<T>(row) + col, in.white.ptr<T>(row) + col,
+                       dark_row ? dark_row + col : nullptr, cosine, count, c,
+                       out.value.ptr<float>(row) + col, out.valid.ptr<uchar>(row) + col);
       }
     }
   });

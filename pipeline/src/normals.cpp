@@ -16,6 +16,19 @@ using detail::kBatchPixels;
 using detail::kMaxLamps;
 using detail::PixelBatch;
 
+// Lamps in a mask of eight bits. std::popcount is a library call on the
+// x86-64 baseline (no POPCNT), made for every pixel here.
+constexpr std::array<uchar, 256> kLampCounts = [] {
+  std::array<uchar, 256> counts{};
+  for (unsigned mask = 0; mask < 256; ++mask)
+    counts[mask] = static_cast<uchar>(std::popcount(mask));
+  return counts;
+}();
+
+int lamp_count(std::uint32_t mask) {
+  return kLampCounts[mask & 0xffu];
+}
+
 NormalMaps allocate(cv::Size size) {
   return {cv::Mat(size, CV_32FC3), cv::Mat(size, CV_32FC1), cv::Mat(size, CV_8UC1),
           cv::Mat(size, CV_8UC1),  cv::Mat(size, CV_32FC1), cv::Mat(size, CV_8UC1)};
@@ -74,7 +87,7 @@ void OutputRow::store(int col0, const Tile& tile) const {
     }
     normals[col] = cv::Vec3f(b.nx[i], b.ny[i], b.nz[i]);
     albedo[col] = b.albedo[i];
-    lamps_used[col] = static_cast<uchar>(std::popcount(b.used[i]));
+    lamps_used[col] = kLampCounts[b.used[i] & 0xffu];
     lamp_bits[col] = static_cast<uchar>(b.used[i]);
     residual[col] = b.residual[i];
     valid[col] = 255;
@@ -114,7 +127,7 @@ int settle(Tile& tile, const PixelBatch& batch, const int* from, int min_lamps, 
   int retries = 0;
   for (int j = 0; j < batch.size; ++j) {
     const int i = from ? from[j] : j;
-    const bool fitted = std::popcount(batch.used[j]) >= min_lamps && batch.ok[j] != 0;
+    const bool fitted = lamp_count(batch.used[j]) >= min_lamps && batch.ok[j] != 0;
     t.ok[i] = fitted && batch.worst[j] < 0 ? 1 : 0;
     if (!fitted)
       continue;
@@ -125,7 +138,7 @@ int settle(Tile& tile, const PixelBatch& batch, const int* from, int min_lamps, 
       continue;
     }
     t.used[i] = batch.used[j] & ~(1u << batch.worst[j]);
-    if (std::popcount(t.used[i]) >= min_lamps)
+    if (lamp_count(t.used[i]) >= min_lamps)
       retry[retries++] = i;
   }
   return retries;

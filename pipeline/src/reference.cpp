@@ -1,7 +1,9 @@
 #include "horizon/pipeline/reference.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -59,7 +61,8 @@ constexpr int kCorrectionRun = 256;
 
 // One run of pixels. The lookup tables are gathers, so they get a loop of
 // their own; the rest (dark frame, trust, eq. 1) is branch-free and
-// vectorises, the lamp cosine included.
+// vectorises, the lamp cosine included. Conditions combine with &, not &&:
+// a short-circuit is a branch, which stops the vectoriser.
 template <typename T>
 void correct_run(const T* target, const T* white, const float* dark, const float* cosine, int count,
                  const Correction& c, float* value, uchar* valid) {
@@ -70,13 +73,17 @@ void correct_run(const T* target, const T* white, const float* dark, const float
     white_linear[i] = c.lut[white[i]];
   }
   const int clipped = c.clipped_code;
+  const float min_reference = c.min_reference;
   for (int i = 0; i < count; ++i) {
-    const float d = dark ? dark[i] : 0.0f;
-    const float reference = white_linear[i] - d;
-    const bool trusted = reference >= c.min_reference && static_cast<int>(target[i]) < clipped &&
-                         static_cast<int>(white[i]) < clipped;
-    const float corrected = std::max(target_linear[i] - d, 0.0f) * cosine[i] / reference;
-    value[i] = trusted ? corrected : 0.0f;
+    const float reference = white_linear[i] - dark[i];
+    const bool trusted = (reference >= min_reference) & (static_cast<int>(target[i]) < clipped) &
+                         (static_cast<int>(white[i]) < clipped);
+    const float corrected = std::max(target_linear[i] - dark[i], 0.0f) * cosine[i] / reference;
+    // An untrusted pixel's bits are masked to +0. (A select, even one
+    // spelt as `trusted ? ~0u : 0u`, lets GCC move the division into a
+    // branch, which stops the vectoriser.)
+    const std::uint32_t keep = 0u - static_cast<std::uint32_t>(trusted);
+    value[i] = std::bit_cast<float>(std::bit_cast<std::uint32_t>(corrected) & keep);
     valid[i] = trusted ? 255 : 0;
   }
 }
@@ -86,6 +93,8 @@ void correct_rows(const LampImages& in, const cv::Mat& dark, const Correction& c
                   CorrectedImage& out) {
   cv::parallel_for_(cv::Range(0, in.target.rows), [&](const cv::Range& rows) {
     float x_mm[kCorrectionRun], y_mm[kCorrectionRun], cosine[kCorrectionRun];
+    // Without a dark frame, zero is subtracted (exact, the same floats).
+    const float no_dark[kCorrectionRun] = {};
     for (int row = rows.start; row < rows.end; ++row) {
       const float* dark_row = dark.empty() ? nullptr : dark.ptr<float>(row);
       for (int col = 0; col < in.target.cols; col += kCorrectionRun) {
@@ -93,7 +102,7 @@ void correct_rows(const LampImages& in, const cv::Mat& dark, const Correction& c
         detail::row_world_positions(c.px_to_mm, row, col, count, x_mm, y_mm);
         detail::row_lamp_cosines(c.lamp_mm, x_mm, y_mm, count, cosine);
         correct_run<T>(in.target.ptr<T>(row) + col, in.white.ptr<T>(row) + col,
-                       dark_row ? dark_row + col : nullptr, cosine, count, c,
+                       dark_row ? dark_row + col : no_dark, cosine, count, c,
                        out.value.ptr<float>(row) + col, out.valid.ptr<uchar>(row) + col);
       }
     }

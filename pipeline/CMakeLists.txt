@@ -2,6 +2,13 @@
 # plus nlohmann-json and libcrypto (sha256) in its io (formats) module.
 # It knows nothing of hardware or the daemon.
 file(GLOB_RECURSE HORIZON_PIPELINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+# The normals' batch kernels have an AVX2 build on x86-64, chosen at run time
+# when the CPU has it (src/normals_batch.cpp); elsewhere only the baseline.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(HORIZON_AVX2_KERNELS ON)
+else()
+  list(FILTER HORIZON_PIPELINE_SOURCES EXCLUDE REGEX "normals_batch_avx2\\.cpp$")
+endif()
 add_library(horizon_pipeline ${HORIZON_PIPELINE_SOURCES})
 target_include_directories(horizon_pipeline PUBLIC include)
 target_link_libraries(horizon_pipeline
@@ -20,6 +27,15 @@ set_source_files_properties(src/integrate.cpp src/height_horizons.cpp PROPERTIES
 # branch-free loops (src/lamp_rows.hpp); -fno-math-errno lets GCC vectorise
 # their sqrt (errno is never read; no result changes).
 set_source_files_properties(src/shadow_first_pass.cpp src/reference.cpp src/normals.cpp
-                            src/normals_batch.cpp
                             PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3;-fno-math-errno>")
+# The normals' batch kernels, likewise, and never contracted into FMA (GCC's
+# default -ffp-contract=fast would on any FMA target, AVX2's included): the
+# baseline and the AVX2 build must give the same floats.
+set_source_files_properties(src/normals_batch.cpp src/normals_batch_avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;$<$<CONFIG:RelWithDebInfo,Release>:-O3;-fno-math-errno>")
+if(HORIZON_AVX2_KERNELS)
+  set_property(SOURCE src/normals_batch_avx2.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx2)
+  set_property(SOURCE src/normals_batch.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               HORIZON_AVX2_KERNELS)
+endif()

@@ -28,23 +28,8 @@ inline void row_world_positions(const cv::Matx33d& h, int row, int col0, int cou
   }
 }
 
-// The unit direction from each world point to the lamp, by component.
-inline void row_lamp_directions(const cv::Vec3d& lamp_mm, const float* x_mm, const float* y_mm,
-                                int count, float* lx, float* ly, float* lz) {
-  const float lamp_x = static_cast<float>(lamp_mm[0]);
-  const float lamp_y = static_cast<float>(lamp_mm[1]);
-  const float dz = static_cast<float>(lamp_mm[2]);
-  for (int i = 0; i < count; ++i) {
-    const float dx = lamp_x - x_mm[i];
-    const float dy = lamp_y - y_mm[i];
-    const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    lx[i] = dx / d;
-    ly[i] = dy / d;
-    lz[i] = dz / d;
-  }
-}
-
-// Only the z component (the cosine at the target plane, eq. 1).
+// The z component of the unit direction from each world point to the lamp
+// (the cosine at the target plane, eq. 1), as lamp_ray computes it.
 inline void row_lamp_cosines(const cv::Vec3d& lamp_mm, const float* x_mm, const float* y_mm,
                              int count, float* lz) {
   const float lamp_x = static_cast<float>(lamp_mm[0]);

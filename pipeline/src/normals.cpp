@@ -99,16 +99,19 @@ struct RowInputs {
   std::array<const uchar*, kMaxLamps> valid{};
 };
 
-void load_tile(const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
-               const RowInputs& in, int row, int col0, int count, Tile& tile) {
+void load_tile(const detail::BatchKernels& kernels, const std::vector<cv::Vec3d>& lamps_mm,
+               const cv::Matx33d& px_to_mm, const RowInputs& in, int row, int col0, int count,
+               Tile& tile) {
   PixelBatch& b = tile.pixels;
   b.size = count;
   detail::row_world_positions(px_to_mm, row, col0, count, tile.x_mm, tile.y_mm);
   for (int i = 0; i < count; ++i)
     b.usable[i] = 0;
   for (size_t k = 0; k < lamps_mm.size(); ++k) {
-    detail::row_lamp_directions(lamps_mm[k], tile.x_mm, tile.y_mm, count, b.lx[k], b.ly[k],
-                                b.lz[k]);
+    const detail::LampPosition lamp{static_cast<float>(lamps_mm[k][0]),
+                                    static_cast<float>(lamps_mm[k][1]),
+                                    static_cast<float>(lamps_mm[k][2])};
+    kernels.lamp_directions(b, static_cast<int>(k), lamp, tile.x_mm, tile.y_mm);
     const float* value = in.value[k] + col0;
     const uchar* valid = in.valid[k] + col0;
     for (int i = 0; i < count; ++i) {
@@ -164,18 +167,19 @@ void gather_retries(Tile& tile, int count) {
 // Fit, drop the lamp that most contradicts the fit, fit again (the
 // selection of docs/pipeline.md, stage 3): every pixel's first fit at once,
 // then the pixels that dropped a lamp, gathered, until none is left.
-void fit_tile(Tile& tile, const detail::FitLimits& limits, int min_lamps) {
-  detail::select_initial_lamps(tile.pixels, limits);
-  detail::fit_used_lamps(tile.pixels);
-  detail::find_worst_lamps(tile.pixels, limits);
+void fit_tile(const detail::BatchKernels& kernels, Tile& tile, const detail::FitLimits& limits,
+              int min_lamps) {
+  kernels.select_initial_lamps(tile.pixels, limits);
+  kernels.fit_used_lamps(tile.pixels);
+  kernels.find_worst_lamps(tile.pixels, limits);
   int retries = settle(tile, tile.pixels, nullptr, min_lamps, tile.retry_from);
   while (retries > 0) {
     gather_retries(tile, retries);
-    detail::fit_used_lamps(tile.retry);
-    detail::find_worst_lamps(tile.retry, limits);
+    kernels.fit_used_lamps(tile.retry);
+    kernels.find_worst_lamps(tile.retry, limits);
     retries = settle(tile, tile.retry, tile.retry_from, min_lamps, tile.retry_from);
   }
-  detail::finish_fits(tile.pixels);
+  kernels.finish_fits(tile.pixels);
 }
 
 }  // namespace
@@ -189,6 +193,7 @@ NormalMaps estimate_normals(const std::vector<CorrectedImage>& images,
   const detail::FitLimits limits{static_cast<float>(params.shadow_fraction),
                                  static_cast<float>(params.shadow_ratio),
                                  static_cast<float>(params.min_cosine)};
+  const detail::BatchKernels& kernels = detail::batch_kernels();
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     // Value-initialised: the lamps beyond the session's count stay zero.
     const auto tile = std::make_unique<Tile>();
@@ -200,9 +205,9 @@ NormalMaps estimate_normals(const std::vector<CorrectedImage>& images,
       }
       const OutputRow out_row(out, row);
       for (int col = 0; col < size.width; col += kBatchPixels) {
-        load_tile(lamps_mm, px_to_mm, in, row, col, std::min(kBatchPixels, size.width - col),
-                  *tile);
-        fit_tile(*tile, limits, params.min_lamps);
+        load_tile(kernels, lamps_mm, px_to_mm, in, row, col,
+                  std::min(kBatchPixels, size.width - col), *tile);
+        fit_tile(kernels, *tile, limits, params.min_lamps);
         out_row.store(col, *tile);
       }
     }

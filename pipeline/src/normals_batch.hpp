@@ -2,10 +2,10 @@
 
 // The per-pixel photometric-stereo fit of normals.cpp, done for a batch of
 // pixels at once: every step is a loop over the batch's pixels with the
-// eight lamps unrolled inside, so GCC vectorises across pixels (the file is
-// built with -O3 -fno-math-errno, pipeline/CMakeLists.txt). Each pixel gets
-// exactly the operations, in the same order, that a one-pixel-at-a-time fit
-// would do; branches became selects.
+// eight lamps unrolled inside, so GCC vectorises across pixels (built with
+// -O3 -fno-math-errno -ffp-contract=off, pipeline/CMakeLists.txt). Each pixel
+// gets exactly the operations, in the same order, that a one-pixel-at-a-time
+// fit would do; branches became selects.
 
 #include <cstdint>
 
@@ -47,19 +47,33 @@ struct FitLimits {
   float min_cosine;
 };
 
-// used = the usable lamps brighter than shadow_fraction of the brightest.
-void select_initial_lamps(PixelBatch& batch, const FitLimits& limits);
+struct LampPosition {
+  float x, y, z;  // mm, world frame
+};
 
-// Least squares of l_k . g = I_k over the used lamps, by the 3x3 normal
-// equations and their inverse by cofactors.
-void fit_used_lamps(PixelBatch& batch);
+// The kernels, one set per instruction set (normals_batch_kernels.hpp).
+struct BatchKernels {
+  // lx, ly, lz of lamp k: the unit direction from each pixel's world
+  // position (x_mm, y_mm) on the target plane to the lamp.
+  void (*lamp_directions)(PixelBatch& batch, int k, const LampPosition& lamp, const float* x_mm,
+                          const float* y_mm);
+  // used = the usable lamps brighter than shadow_fraction of the brightest.
+  void (*select_initial_lamps)(PixelBatch& batch, const FitLimits& limits);
+  // Least squares of l_k . g = I_k over the used lamps, by the 3x3 normal
+  // equations and their inverse by cofactors.
+  void (*fit_used_lamps)(PixelBatch& batch);
+  // The used lamp that most contradicts the fit: the first seen at a grazing
+  // angle, else the darkest relative to its leave-one-out prediction (from
+  // the fit's leverage) if below shadow_ratio.
+  void (*find_worst_lamps)(PixelBatch& batch, const FitLimits& limits);
+  // The outputs of each pixel's fit (g, used) into nx ... residual.
+  void (*finish_fits)(PixelBatch& batch);
+};
 
-// The used lamp that most contradicts the fit: the first seen at a grazing
-// angle, else the darkest relative to its leave-one-out prediction (from the
-// fit's leverage) if below shadow_ratio.
-void find_worst_lamps(PixelBatch& batch, const FitLimits& limits);
-
-// The outputs of each pixel's fit (g, used) into nx ... residual.
-void finish_fits(PixelBatch& batch);
+// The fastest set this CPU runs; every set gives the same results.
+const BatchKernels& batch_kernels();
+const BatchKernels& baseline_batch_kernels();
+// The AVX2 set, or null when the build or the CPU has none.
+const BatchKernels* avx2_batch_kernels();
 
 }  // namespace horizon::pipeline::detail

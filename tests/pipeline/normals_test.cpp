@@ -8,8 +8,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
 #include <vector>
 
+// The normals' batch kernels are internal; their instruction sets are
+// compared here directly.
+#include "../../pipeline/src/normals_batch.hpp"
 #include "analytic_bench.hpp"
 #include "horizon/pipeline/geometry.hpp"
 
@@ -152,6 +158,60 @@ TEST(PhotometricStereo, PerPixelLampDirectionsBeatOneDirectionPerImage) {
   EXPECT_GT(corner_directional, 1.0);  // 2.86 degrees when written
   RecordProperty("corner_error_directional_deg", std::to_string(corner_directional));
   EXPECT_LT(error_at(directional, c.scene, 60, 80), 0.05);  // the centre agrees
+}
+
+// Pixels with random normals and albedos under the eight lamps, a few
+// lamps shadowed or untrusted, fitted by a kernel set from the start.
+std::unique_ptr<detail::PixelBatch> fitted_batch(const detail::BatchKernels& kernels) {
+  auto batch = std::make_unique<detail::PixelBatch>();
+  detail::PixelBatch& b = *batch;
+  b.size = detail::kBatchPixels;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+  float x_mm[detail::kBatchPixels], y_mm[detail::kBatchPixels];
+  for (int i = 0; i < b.size; ++i) {
+    x_mm[i] = 40.0f * uniform(random);
+    y_mm[i] = 30.0f * uniform(random);
+  }
+  const std::vector<cv::Vec3d> lamps = lamp_positions();
+  for (int k = 0; k < detail::kMaxLamps; ++k) {
+    const detail::LampPosition lamp{static_cast<float>(lamps[k][0]),
+                                    static_cast<float>(lamps[k][1]),
+                                    static_cast<float>(lamps[k][2])};
+    kernels.lamp_directions(b, k, lamp, x_mm, y_mm);
+  }
+  for (int i = 0; i < b.size; ++i) {
+    const cv::Vec3f n = cv::normalize(cv::Vec3f(0.6f * uniform(random), 0.6f * uniform(random), 1));
+    const float albedo = 0.6f + 0.3f * uniform(random);
+    b.usable[i] = 0;
+    for (int k = 0; k < detail::kMaxLamps; ++k) {
+      const float shading = n[0] * b.lx[k][i] + n[1] * b.ly[k][i] + n[2] * b.lz[k][i];
+      const float noise = 1.0f + 0.02f * uniform(random);
+      const bool shadowed = uniform(random) > 0.8f;
+      b.value[k][i] = albedo * std::max(shading, 0.0f) * noise * (shadowed ? 0.3f : 1.0f);
+      if (uniform(random) > -0.9f)
+        b.usable[i] |= 1u << k;
+    }
+  }
+  const detail::FitLimits limits{0.1f, 0.7f, 0.05f};
+  kernels.select_initial_lamps(b, limits);
+  kernels.fit_used_lamps(b);
+  kernels.find_worst_lamps(b, limits);
+  kernels.finish_fits(b);
+  return batch;
+}
+
+TEST(PhotometricStereo, AvxKernelsGiveTheBaselinesFloats) {
+  const detail::BatchKernels* avx2 = detail::avx2_batch_kernels();
+  if (avx2 == nullptr)
+    GTEST_SKIP() << "no AVX2 kernels in this build or on this CPU: nothing to compare";
+  const auto baseline = fitted_batch(detail::baseline_batch_kernels());
+  const auto vectorised = fitted_batch(*avx2);
+  int dropping = 0;
+  for (int i = 0; i < baseline->size; ++i)
+    dropping += baseline->ok[i] != 0 && baseline->worst[i] >= 0 ? 1 : 0;
+  EXPECT_GT(dropping, 0);  // the shadow check is exercised too
+  EXPECT_EQ(std::memcmp(baseline.get(), vectorised.get(), sizeof(detail::PixelBatch)), 0);
 }
 
 }  // namespace

@@ -30,12 +30,14 @@ set_source_files_properties(src/shadow_first_pass.cpp src/reference.cpp src/norm
                             PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3;-fno-math-errno>")
 # The normals' batch kernels, likewise, and never contracted into FMA (GCC's
-# default -ffp-contract=fast would on any FMA target, AVX2's included): the
-# baseline and the AVX2 build must give the same floats.
+# default -ffp-contract=fast does on any target with FMA: x86-64-v3, aarch64):
+# the baseline and the AVX2 build must give the same floats.
 set_source_files_properties(src/normals_batch.cpp src/normals_batch_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;$<$<CONFIG:RelWithDebInfo,Release>:-O3;-fno-math-errno>")
 if(HORIZON_AVX2_KERNELS)
+  # On its own, never in a unity batch: nothing else may be built with AVX2.
   set_property(SOURCE src/normals_batch_avx2.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx2)
+  set_property(SOURCE src/normals_batch_avx2.cpp PROPERTY SKIP_UNITY_BUILD_INCLUSION ON)
   set_property(SOURCE src/normals_batch.cpp APPEND PROPERTY COMPILE_DEFINITIONS
                HORIZON_AVX2_KERNELS)
 endif()

@@ -14,6 +14,7 @@ namespace avx2_kernels {
 }  // namespace avx2_kernels
 
 const BatchKernels* avx2_batch_kernels() {
+  __builtin_cpu_init();  // harmless after the constructors, needed before them
   if (!__builtin_cpu_supports("avx2"))
     return nullptr;
   using namespace avx2_kernels;

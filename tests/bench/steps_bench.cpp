@@ -1,5 +1,6 @@
 // Pipeline benchmarks, steps 4-8 of DESIGN.md (shadows, ridges, horizon maps,
-// relighting) and the whole pipeline, on the simulated bench's small-objects
+// relighting), the reference correction and normals of steps 1-3, and the
+// whole pipeline, on the simulated bench's small-objects
 // scene (realistic noise) at 2, 12 and 24 MP, images in memory. Rendering the
 // sessions takes a minute or two before the first figure.
 // Run: build/default/tests/bench/steps_bench --benchmark_min_time=1
@@ -11,9 +12,13 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "frame_sizes.hpp"
 #include "horizon/drivers/sim_rig.hpp"
+#include "horizon/pipeline/linearise.hpp"
+#include "horizon/pipeline/normals.hpp"
+#include "horizon/pipeline/reference.hpp"
 #include "horizon/pipeline/relight.hpp"
 #include "horizon/pipeline/runner.hpp"
 #include "horizon/tools/synthetic_session.hpp"
@@ -59,6 +64,41 @@ void set_pixels(benchmark::State& state, const Prepared& p) {
   const auto pixels = static_cast<int64_t>(p.result.normals.normals.total());
   state.SetItemsProcessed(state.iterations() * pixels);
   state.counters["MP"] = static_cast<double>(pixels) / 1e6;
+}
+
+// Stage "reference" of run_pipeline: the dark frame linearised, then the
+// eight lamps' images linearised and corrected (eq. 1).
+std::vector<CorrectedImage> correct_all_lamps(const Prepared& p) {
+  const PipelineResult& r = p.result;
+  const SessionImages& images = p.session.images;
+  const SessionCamera& camera = p.session.manifest.camera;
+  const cv::Mat dark = images.dark.empty() ? cv::Mat() : linearise(images.dark, camera).value;
+  std::vector<CorrectedImage> corrected;
+  for (size_t k = 0; k < r.lamp_names.size(); ++k) {
+    const std::string& lamp = r.lamp_names[k];
+    corrected.push_back(correct_with_reference({images.target.at(lamp), images.white.at(lamp)},
+                                               dark, camera, r.lamp_positions_mm[k],
+                                               r.geometry.px_to_mm));
+  }
+  return corrected;
+}
+
+void BM_ReferenceEightLamps(benchmark::State& state) {
+  const Prepared& p = prepared_at(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(correct_all_lamps(p));
+  set_pixels(state, p);
+}
+
+// Stage "normals": photometric stereo with the shadowed lamps dropped.
+void BM_NormalsEightLamps(benchmark::State& state) {
+  const Prepared& p = prepared_at(state.range(0));
+  const PipelineResult& r = p.result;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        estimate_normals(r.corrected, r.lamp_positions_mm, r.geometry.px_to_mm));
+  }
+  set_pixels(state, p);
 }
 
 void BM_Shadows(benchmark::State& state) {
@@ -127,6 +167,8 @@ void BM_WholePipeline(benchmark::State& state) {
 }
 
 #define HORIZON_SIZES Arg(2)->Arg(12)->Arg(24)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK(BM_ReferenceEightLamps)->HORIZON_SIZES;
+BENCHMARK(BM_NormalsEightLamps)->HORIZON_SIZES;
 BENCHMARK(BM_Shadows)->HORIZON_SIZES;
 BENCHMARK(BM_Ridges)->HORIZON_SIZES;
 BENCHMARK(BM_ShadowsAndRidgesPlaster)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -177,6 +177,8 @@ void fit_tile(const detail::BatchKernels& kernels, Tile& tile, const detail::Fit
     gather_retries(tile, retries);
     kernels.fit_used_lamps(tile.retry);
     kernels.find_worst_lamps(tile.retry, limits);
+    // The next list overwrites the one being read: entry j is read before
+    // any entry past j - 1 is written.
     retries = settle(tile, tile.retry, tile.retry_from, min_lamps, tile.retry_from);
   }
   kernels.finish_fits(tile.pixels);

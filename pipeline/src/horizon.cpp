@@ -183,7 +183,22 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
   const double lowest = lowest_lamp_sine(lamps_mm, px_to_mm, size);
   const double every_lamp_above_deg = lowest > 0.0 ? std::asin(lowest) * kDegrees : -1.0;
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    cv::Mat highest_row(1, size.width, CV_32FC1);
+    cv::Mat any_cast_row(1, size.width, CV_8UC1);
     for (int row = rows.start; row < rows.end; ++row) {
+      // Each pixel's highest horizon and whether any lamp saw cast shadow
+      // there, for the whole row at once (OpenCV's vector code), before any
+      // pixel is corrected (a correction changes its own pixel only): most
+      // pixels need nothing more. The maps hold no NaN (atan2 of finite
+      // values, clamps), so cv::max is std::max here.
+      cv::max(maps[0].elevation_deg.row(row), 0.0, highest_row);
+      shadows[0].cast.row(row).copyTo(any_cast_row);
+      for (size_t k = 1; k < kDirections; ++k) {
+        cv::max(highest_row, maps[k].elevation_deg.row(row), highest_row);
+        cv::bitwise_or(any_cast_row, shadows[k].cast.row(row), any_cast_row);
+      }
+      const float* highest_at = highest_row.ptr<float>();
+      const std::uint8_t* any_cast = any_cast_row.ptr<std::uint8_t>();
       std::array<float*, kDirections> h{};
       std::array<const std::uint8_t*, kDirections> cast_row{}, valid_row{}, shadow_row{};
       for (size_t k = 0; k < kDirections; ++k) {
@@ -193,16 +208,16 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
         shadow_row[k] = shadows[k].shadow.ptr<std::uint8_t>(row);
       }
       for (int col = 0; col < size.width; ++col) {
-        float highest = 0.0F;
-        for (int k = 0; k < kDirections; ++k)
-          highest = std::max(highest, h[static_cast<size_t>(k)][col]);
+        const float highest = highest_at[col];
+        // Then only cast shadow can disagree (as without any horizon).
+        const bool lit_agrees = highest == 0.0F || highest + margin_deg < every_lamp_above_deg;
+        if (lit_agrees && !any_cast[col])
+          continue;
         // The world position and the highest horizon's sine only where a
         // lamp's observation has to be checked (most pixels need neither).
         cv::Vec2f p;
         double highest_sine = 0.0;
         bool prepared = false;
-        // Then only cast shadow can disagree (as without any horizon).
-        const bool lit_agrees = highest == 0.0F || highest + margin_deg < every_lamp_above_deg;
         for (int k = 0; k < kDirections; ++k) {
           const auto lamp = static_cast<size_t>(k);
           const bool cast = cast_row[lamp][col] != 0;

@@ -10,8 +10,7 @@
 #include "azimuth_bracket.hpp"
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/io/directions.hpp"
-#include "plane_jacobian.hpp"
-#include "rounding.hpp"
+#include "horizon_sweep.hpp"
 #include "zeroed_mat.hpp"
 
 namespace horizon::pipeline {
@@ -19,31 +18,14 @@ namespace {
 
 constexpr int kDirections = 8;
 constexpr double kDegrees = 180.0 / CV_PI;
-// Horizons below one degree are not kept (tan 1 degree): no bench lamp or
-// useful relighting light is that low, and forgetting the ridges that far
-// behind keeps the sweep's work to the pixels near them.
-constexpr float kLowestTangent = 0.0174551F;
 
 int wrap(int k) {
   return ((k % kDirections) + kDirections) % kDirections;
 }
 
-struct Ridge {
-  cv::Vec2f point;
-  float height;
-};
-
-// Ridge pixels by index (row * cols + col): ridges are sparse, so their
-// heights and points are kept per pixel without full-image maps.
-using RidgeAt = std::unordered_map<int, Ridge>;
-
-// What the walk meets at a pixel, for one direction.
-struct Events {
-  cv::Mat valid;     // CV_8UC1: a ridge of the direction's own lamp
-  RidgeAt ridges;    // at the valid pixels: the height, combined with the
-                     // neighbours' ridges, and the occluding point
-  cv::Mat opposing;  // CV_8UC1: a ridge of an opposing lamp, which stops the walk
-};
+using detail::DirectionEvents;
+using detail::RidgeAt;
+using Ridge = detail::SweepRidge;
 
 std::vector<cv::Point> ridge_pixels(const cv::Mat& ridge) {
   std::vector<cv::Point> pixels;
@@ -115,171 +97,108 @@ void thicken(cv::Mat& mask, RidgeAt& at, const std::vector<cv::Point>& source) {
 // Opposing ridges (lamps on the far side) stop the walk, except inside the
 // region all three valid lamps left in shadow (there the surface is lower
 // than the ridges around it); grown by a 4-neighbour cross, never on a valid
-// ridge. One pass instead of a full-image temporary per mask operation.
+// ridge. Painted at the opposing lamps' ridge pixels only (ridges are
+// sparse): the same pixels as the OR of their masks, cleared where the three
+// shadows meet, dilated by the cross and cleared on the valid ridges.
 cv::Mat opposing_ridges(int k, const std::vector<LampShadows>& shadows,
-                        const std::vector<LampRidges>& ridges, const cv::Mat& valid,
-                        int opposing_span) {
+                        const std::vector<std::vector<cv::Point>>& ridge_pixels,
+                        const cv::Mat& valid, int opposing_span) {
   const cv::Size size = valid.size();
-  cv::Mat stops(size, CV_8UC1);
-  std::vector<const cv::Mat*> opposing;
-  for (int n = k + 4 - opposing_span; n <= k + 4 + opposing_span; ++n)
-    opposing.push_back(&ridges[static_cast<size_t>(wrap(n))].ridge);
+  cv::Mat grown = detail::zeroed_mat(size, CV_8UC1);
   const cv::Mat& own = shadows[static_cast<size_t>(k)].shadow;
   const cv::Mat& before = shadows[static_cast<size_t>(wrap(k - 1))].shadow;
   const cv::Mat& after = shadows[static_cast<size_t>(wrap(k + 1))].shadow;
-  for (int row = 0; row < size.height; ++row) {
-    const std::uint8_t* s0 = own.ptr<std::uint8_t>(row);
-    const std::uint8_t* s1 = before.ptr<std::uint8_t>(row);
-    const std::uint8_t* s2 = after.ptr<std::uint8_t>(row);
-    std::uint8_t* out = stops.ptr<std::uint8_t>(row);
-    for (int col = 0; col < size.width; ++col)
-      out[col] = 0;
-    for (const cv::Mat* ridge : opposing) {
-      const std::uint8_t* r = ridge->ptr<std::uint8_t>(row);
-      for (int col = 0; col < size.width; ++col)
-        out[col] |= r[col];
-    }
-    for (int col = 0; col < size.width; ++col) {
-      if ((s0[col] & s1[col] & s2[col]) != 0)
-        out[col] = 0;
+  const cv::Rect image({0, 0}, size);
+  for (int n = k + 4 - opposing_span; n <= k + 4 + opposing_span; ++n) {
+    for (const cv::Point& p : ridge_pixels[static_cast<size_t>(wrap(n))]) {
+      if ((own.at<std::uint8_t>(p) & before.at<std::uint8_t>(p) & after.at<std::uint8_t>(p)) != 0)
+        continue;
+      for (const cv::Point d : {cv::Point(0, 0), cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1),
+                                cv::Point(0, -1)}) {
+        const cv::Point q = p + d;
+        if (image.contains(q) && !valid.at<std::uint8_t>(q))
+          grown.at<std::uint8_t>(q) = 255;
+      }
     }
   }
-  cv::Mat grown;
-  cv::dilate(stops, grown, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
-  grown.setTo(0, valid);
   return grown;
 }
 
-Events direction_events(int k, const std::vector<LampShadows>& shadows,
-                        const std::vector<LampRidges>& ridges, const HorizonParams& params) {
+// `ridge_pixels[n]`: the ridge pixels of lamp n.
+DirectionEvents direction_events(int k, const std::vector<LampShadows>& shadows,
+                                 const std::vector<LampRidges>& ridges,
+                                 const std::vector<std::vector<cv::Point>>& ridge_pixels,
+                                 const HorizonParams& params) {
   const LampRidges& own = ridges[static_cast<size_t>(k)];
-  const std::vector<cv::Point> own_pixels = ridge_pixels(own.ridge);
-  Events e;
-  e.valid = own.ridge.clone();
+  const std::vector<cv::Point>& own_pixels = ridge_pixels[static_cast<size_t>(k)];
+  DirectionEvents e;
+  // The own lamp's ridge, copied at its pixels only.
+  e.valid = detail::zeroed_mat(own.ridge.size(), CV_8UC1);
+  for (const cv::Point& p : own_pixels)
+    e.valid.at<std::uint8_t>(p) = own.ridge.at<std::uint8_t>(p);
   e.ridges = combined_ridges(k, ridges, own_pixels, params.combine_radius_px);
   thicken(e.valid, e.ridges, own_pixels);
-  e.opposing = opposing_ridges(k, shadows, ridges, e.valid, params.opposing_span);
+  e.opposing = opposing_ridges(k, shadows, ridge_pixels, e.valid, params.opposing_span);
   return e;
 }
 
-// The walk's state along one line, for either rule.
-class LineState {
- public:
-  explicit LineState(HorizonParams::Rule rule) : rule_(rule) {}
-
-  void meet(const Ridge& ridge) {
-    if (rule_ == HorizonParams::Rule::first_ridge)
-      ridges_.clear();
-    // A nearer ridge at least as high hides every farther, lower one for good.
-    while (!ridges_.empty() && ridges_.back().height <= ridge.height)
-      ridges_.pop_back();
-    ridges_.push_back(ridge);
-  }
-  void stop() { ridges_.clear(); }
-  bool empty() const { return ridges_.empty(); }
-
-  // `toward` is the world direction of the walk; a ridge point behind the
-  // pixel (the grown ridge pixels on the lamp's side) does not shadow it.
-  // A ridge whose horizon has fallen below kLowest is forgotten, which keeps
-  // the per-pixel work to the few ridges that still matter.
-  // `here` is the pixel's world position in float, as world_positions gives it.
-  float elevation_deg(const cv::Vec2f& here, cv::Point2d toward) {
-    float best = 0.0F;
-    for (size_t i = 0; i < ridges_.size();) {
-      const Ridge& r = ridges_[i];
-      const float dx = r.point[0] - here[0];
-      const float dy = r.point[1] - here[1];
-      const float d = std::sqrt(dx * dx + dy * dy);
-      if (r.height < kLowestTangent * d) {
-        ridges_.erase(ridges_.begin() + static_cast<std::ptrdiff_t>(i));
-        continue;
-      }
-      if (dx * toward.x + dy * toward.y > 0.0)
-        best = std::max(best, std::atan2(r.height, d));
-      ++i;
-    }
-    return best * static_cast<float>(kDegrees);
-  }
-
- private:
-  HorizonParams::Rule rule_;
-  std::vector<Ridge> ridges_;  // farthest first
-};
-
-// Pixel step along the world direction of `azimuth` (its larger component 1),
-// through the homography's Jacobian at the image centre.
-cv::Point2d pixel_step(const cv::Matx33d& px_to_mm, cv::Size size, double azimuth_deg) {
-  const double a = azimuth_deg / kDegrees;
-  const cv::Vec2d v =
-      detail::centre_jacobian(px_to_mm, size).inv() * cv::Vec2d(std::sin(a), std::cos(a));
-  const double major = std::max(std::abs(v[0]), std::abs(v[1]));
-  return {v[0] / major, v[1] / major};
-}
-
-// One horizon map by sweeps: every line parallel to the direction is walked
-// from the lamp's side of the image away from it, so the nearest ridge toward
-// the lamp is always the last one met.
-cv::Mat sweep(const Events& e, const cv::Matx33d& px_to_mm, const cv::Mat& world_mm,
-              double azimuth_deg, HorizonParams::Rule rule) {
-  const cv::Point2d toward = pixel_step(px_to_mm, e.valid.size(), azimuth_deg);
-  const cv::Point2d world(std::sin(azimuth_deg / kDegrees), std::cos(azimuth_deg / kDegrees));
-  const cv::Size size = e.valid.size();
-  // Written only where a ridge is in reach.
-  cv::Mat out = detail::zeroed_mat(size, CV_32FC1);
-  const bool along_cols = std::abs(toward.x) >= std::abs(toward.y);
-  // Walk away from the lamp: against `toward`.
-  const cv::Point2d step = -toward;
-  const int length = along_cols ? size.width : size.height;
-  const int across = along_cols ? size.height : size.width;
-  const double slope = along_cols ? step.y : step.x;  // minor-axis shift per major step
-  const int extra = static_cast<int>(std::ceil(std::abs(slope) * length));
-  const int first = slope > 0 ? -extra : 0;
-  const int lines = across + extra;
-  // Neighbouring lines are walked in step, a block at a time: along a
-  // column or a diagonal one line alone touches a new cache line at every
-  // pixel, while the block's lines share them. Each line keeps its own state,
-  // so the result is the same as one line after the other.
-  constexpr int kBlock = 32;
-  const bool forward = (along_cols ? step.x : step.y) > 0;
-  const int blocks = (lines + kBlock - 1) / kBlock;
-  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
-    std::vector<LineState> states;
-    for (int block = range.start; block < range.end; ++block) {
-      const int begin = block * kBlock;
-      const int end = std::min(lines, begin + kBlock);
-      states.assign(static_cast<size_t>(end - begin), LineState(rule));
-      for (int i = 0; i < length; ++i) {
-        const int major = forward ? i : length - 1 - i;
-        const int shift = detail::round_half_away(slope * i);
-        for (int line = begin; line < end; ++line) {
-          const int minor = first + line + shift;
-          if (minor < 0 || minor >= across)
-            continue;
-          const int col = along_cols ? major : minor;
-          const int row = along_cols ? minor : major;
-          LineState& state = states[static_cast<size_t>(line - begin)];
-          if (e.valid.at<std::uint8_t>(row, col)) {
-            state.meet(e.ridges.at(row * size.width + col));
-          } else if (e.opposing.at<std::uint8_t>(row, col)) {
-            state.stop();
-          }
-          if (!state.empty())
-            out.at<float>(row, col) = state.elevation_deg(world_mm.at<cv::Vec2f>(row, col), world);
-        }
+// A lower bound of the sine of every lamp's elevation (lamp_ray's
+// direction[2]) at every pixel, or -1. The pixel farthest from a lamp's foot
+// point is a corner of the image: the homography maps the image to a convex
+// quadrilateral when w has one sign at its four corners (w is affine in the
+// pixel, so the line at infinity does not cross the image),
+// and the distance to a point is convex. The margin covers lamp_ray's float
+// arithmetic and world_positions' float positions many times over.
+double lowest_lamp_sine(const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        cv::Size size) {
+  constexpr double kFloatMargin = 1e-4;
+  double lowest = 1.0;
+  const double sign = (px_to_mm * cv::Vec3d(0.0, 0.0, 1.0))[2] > 0.0 ? 1.0 : -1.0;
+  for (const double col : {0.0, size.width - 1.0}) {
+    for (const double row : {0.0, size.height - 1.0}) {
+      const cv::Vec3d p = px_to_mm * cv::Vec3d(col, row, 1.0);
+      if (!(sign * p[2] > 0.0))
+        return -1.0;
+      for (const cv::Vec3d& lamp : lamps_mm) {
+        const double dx = lamp[0] - p[0] / p[2];
+        const double dy = lamp[1] - p[1] / p[2];
+        const double sine = lamp[2] / std::sqrt(dx * dx + dy * dy + lamp[2] * lamp[2]);
+        if (!std::isfinite(sine))
+          return -1.0;
+        lowest = std::min(lowest, sine);
       }
     }
-  });
-  return out;
+  }
+  return lowest - kFloatMargin;
 }
 
 // Makes the maps agree with what each lamp's image showed at each pixel,
 // interpolated toward that lamp the way relighting interpolates them.
 void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
-                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Mat& world_mm,
-                        double margin_deg) {
+                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        const cv::Mat& world_mm, double margin_deg) {
   const cv::Size size = maps[0].elevation_deg.size();
+  // Below every lamp's elevation at every pixel: a lit pixel whose highest
+  // horizon (with the margin) is lower needs no lamp's ray at all.
+  const double lowest = lowest_lamp_sine(lamps_mm, px_to_mm, size);
+  const double every_lamp_above_deg = lowest > 0.0 ? std::asin(lowest) * kDegrees : -1.0;
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    cv::Mat highest_row(1, size.width, CV_32FC1);
+    cv::Mat any_cast_row(1, size.width, CV_8UC1);
     for (int row = rows.start; row < rows.end; ++row) {
+      // Each pixel's highest horizon and whether any lamp saw cast shadow
+      // there, for the whole row at once (OpenCV's vector code), before any
+      // pixel is corrected (a correction changes its own pixel only): most
+      // pixels need nothing more. The maps hold no NaN (atan2 of finite
+      // values, clamps), so cv::max is std::max here.
+      cv::max(maps[0].elevation_deg.row(row), 0.0, highest_row);
+      shadows[0].cast.row(row).copyTo(any_cast_row);
+      for (size_t k = 1; k < kDirections; ++k) {
+        cv::max(highest_row, maps[k].elevation_deg.row(row), highest_row);
+        cv::bitwise_or(any_cast_row, shadows[k].cast.row(row), any_cast_row);
+      }
+      const float* highest_at = highest_row.ptr<float>();
+      const std::uint8_t* any_cast = any_cast_row.ptr<std::uint8_t>();
       std::array<float*, kDirections> h{};
       std::array<const std::uint8_t*, kDirections> cast_row{}, valid_row{}, shadow_row{};
       for (size_t k = 0; k < kDirections; ++k) {
@@ -289,9 +208,11 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
         shadow_row[k] = shadows[k].shadow.ptr<std::uint8_t>(row);
       }
       for (int col = 0; col < size.width; ++col) {
-        float highest = 0.0F;
-        for (int k = 0; k < kDirections; ++k)
-          highest = std::max(highest, h[static_cast<size_t>(k)][col]);
+        const float highest = highest_at[col];
+        // Then only cast shadow can disagree (as without any horizon).
+        const bool lit_agrees = highest == 0.0F || highest + margin_deg < every_lamp_above_deg;
+        if (lit_agrees && !any_cast[col])
+          continue;
         // The world position and the highest horizon's sine only where a
         // lamp's observation has to be checked (most pixels need neither).
         cv::Vec2f p;
@@ -300,8 +221,7 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
         for (int k = 0; k < kDirections; ++k) {
           const auto lamp = static_cast<size_t>(k);
           const bool cast = cast_row[lamp][col] != 0;
-          // Without any horizon only cast shadow can disagree.
-          if (!cast && highest == 0.0F)
+          if (!cast && lit_agrees)
             continue;
           const bool lit = !cast && valid_row[lamp][col] && !shadow_row[lamp][col];
           if (!cast && !lit)
@@ -347,25 +267,43 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
                                      const std::vector<LampRidges>& ridges,
                                      const std::vector<cv::Vec3d>& lamps_mm,
                                      const cv::Matx33d& px_to_mm, const HorizonParams& params) {
+  if (shadows.size() != kDirections)
+    throw std::invalid_argument("horizon maps need the shadows and ridges of all eight lamps");
+  // Every direction's sweep needs the world position of most pixels: once.
+  return horizon_maps(shadows, ridges, lamps_mm, px_to_mm,
+                      world_positions(px_to_mm, shadows[0].shadow.size()), params);
+}
+
+std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
+                                     const std::vector<LampRidges>& ridges,
+                                     const std::vector<cv::Vec3d>& lamps_mm,
+                                     const cv::Matx33d& px_to_mm, const cv::Mat& world_mm,
+                                     const HorizonParams& params) {
   if (shadows.size() != kDirections || ridges.size() != kDirections ||
       lamps_mm.size() != kDirections)
     throw std::invalid_argument("horizon maps need the shadows and ridges of all eight lamps");
+  if (world_mm.size() != shadows[0].shadow.size() || world_mm.type() != CV_32FC2)
+    throw std::invalid_argument("horizon maps need a CV_32FC2 world position per pixel");
   std::vector<HorizonMap> maps(kDirections);
-  // Every direction's sweep needs the world position of most pixels: once.
-  const cv::Mat world_mm = world_positions(px_to_mm, shadows[0].shadow.size());
+  // Each lamp's ridge pixels serve its own direction and the opposing ones.
+  std::vector<std::vector<cv::Point>> pixels(kDirections);
+  cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k)
+      pixels[static_cast<size_t>(k)] = ridge_pixels(ridges[static_cast<size_t>(k)].ridge);
+  });
   // One direction per worker: each direction's events are built serially.
   cv::parallel_for_(cv::Range(0, kDirections), [&](const cv::Range& range) {
     for (int k = range.start; k < range.end; ++k) {
       const StandardDirection& direction = kStandardDirections[static_cast<size_t>(k)];
-      const Events events = direction_events(k, shadows, ridges, params);
+      const DirectionEvents events = direction_events(k, shadows, ridges, pixels, params);
       maps[static_cast<size_t>(k)] = {
           direction.name, direction.azimuth_deg,
-          sweep(events, px_to_mm, world_mm, direction.azimuth_deg, params.rule), "",
+          detail::sweep_horizon(events, px_to_mm, world_mm, direction.azimuth_deg, params.rule), "",
           nlohmann::json::object()};
     }
   });
   if (params.agree_with_shadows)
-    agree_with_shadows(maps, shadows, lamps_mm, world_mm, params.agreement_margin_deg);
+    agree_with_shadows(maps, shadows, lamps_mm, px_to_mm, world_mm, params.agreement_margin_deg);
   return maps;
 }
 

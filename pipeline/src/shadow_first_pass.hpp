@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <mutex>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/shadows.hpp"
@@ -78,16 +79,34 @@ struct FirstPassSums {
   UniformHistogram fine;
 };
 
+// The pixels of one row whose ratio is meaningful: valid in the image, with
+// a normal and not attached, exactly where the first pass computed a ratio
+// (so no full-size mask of them is written and read back).
+struct RatioKnownRow {
+  const std::uint8_t* image_ok;
+  const std::uint8_t* normal_ok;
+  const std::uint8_t* attached;
+  // Without branches (the three bytes are loaded anyway).
+  bool operator[](int col) const {
+    return (image_ok[col] != 0) & (normal_ok[col] != 0) & (attached[col] == 0);
+  }
+};
+
 // What the passes after the first need besides the outputs. n . l is not
 // kept per pixel (a full-size float image, fresh memory for every lamp): the
 // later passes need it only at the few dark or grazing pixels and compute it
 // again there, the same way, so it is the same value.
 struct Work {
-  cv::Mat has_ratio;  // CV_8UC1: 255 where the ratio is meaningful
+  const CorrectedImage* image = nullptr;
+  const cv::Mat* attached = nullptr;  // the lamp's attached shadow
   const cv::Mat* world_mm = nullptr;
   const NormalMaps* maps = nullptr;
   cv::Vec3d lamp_mm;
 
+  RatioKnownRow has_ratio(int row) const {
+    return {image->valid.ptr<std::uint8_t>(row), maps->valid.ptr<std::uint8_t>(row),
+            attached->ptr<std::uint8_t>(row)};
+  }
   float cosine(int row, int col) const {
     const cv::Vec2f& world = world_mm->ptr<cv::Vec2f>(row)[col];
     const LampRay ray = lamp_ray(lamp_mm, world[0], world[1]);
@@ -95,12 +114,55 @@ struct Work {
   }
 };
 
-// Fills ratio, attached, valid and the mask of pixels whose ratio is
-// meaningful in one pass, every pixel written (no zeroing pass first), and
-// counts the ratios' histogram for their median.
-void predict_and_compare(const CorrectedImage& image, const NormalMaps& maps,
-                         const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
-                         const ShadowParams& params, LampShadows& out, Work& work,
-                         FirstPassSums& sums);
+// One lamp's part of the first pass: its image, its outputs (allocated at
+// the image's size) and its counts.
+struct FirstPassLamp {
+  const CorrectedImage* image = nullptr;
+  cv::Vec3d lamp_mm;
+  LampShadows* out = nullptr;
+  FirstPassSums* sums = nullptr;
+};
+
+// Fills ratio, attached and valid in one pass, every pixel written (no zeroing pass first), and
+// counts the ratios' histogram for their median. With several lamps, each
+// row is done for every lamp before the next row: the normals, albedo and
+// world positions the lamps share are read from memory once instead of once
+// per lamp (the pass is bound by memory traffic, not arithmetic).
+void predict_and_compare(const std::vector<FirstPassLamp>& lamps, const NormalMaps& maps,
+                         const cv::Mat& world_mm, const ShadowParams& params);
+
+// Per pixel of a row, the bin UniformHistogram(bins, top) would count its
+// ratio in, or `bins` where it counts none: no ratio (RatioKnownRow) or
+// outside [0, top). In a loop that vectorises; the same binning as
+// UniformHistogram::add, which bins a NaN in bin 0 (cvFloor of a NaN is
+// INT_MIN on x86, clamped) and so does this, without converting a NaN.
+void ratio_bins(int width, const float* ratio, const RatioKnownRow& known, double top, double scale,
+                int bins, std::int32_t* out);
+
+// The smallest float f with f >= t, so that `v < f` is `v < t` for every
+// float v (compared in double, as the tests are written).
+float float_at_or_above(double t);
+
+// A row of the cast candidates' pass (shadows.cpp), in a loop that
+// vectorises (here, for this file's flags): `cast` = 1 where the pixel is
+// dark and not attached, else 0; `grazing` = 1 where it is not dark by the
+// image's threshold but must still be tested against the grazing threshold,
+// which needs its n . l (the caller's, at those few pixels).
+struct CastRowInputs {
+  const float* ratio;
+  const std::uint8_t* image_ok;
+  const std::uint8_t* normal_ok;
+  const std::uint8_t* attached;
+  const float* value;
+};
+struct CastRowLimits {
+  float ratio_below;    // dark below this ratio (the image's threshold)
+  float grazing_below;  // below this ratio the grazing test may still find it dark
+  bool grazing;         // whether there is a grazing test (a known ambient)
+  float grey_below;     // without a normal: dark below this value
+};
+// Returns the number of pixels marked in `grazing`.
+int mark_cast_row(int width, const CastRowInputs& in, const CastRowLimits& limits,
+                  std::uint8_t* cast, std::uint8_t* grazing);
 
 }  // namespace horizon::pipeline::detail

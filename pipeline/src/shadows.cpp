@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -22,7 +23,6 @@ constexpr std::uint8_t kOn = 255;
 using detail::FirstPassSums;
 using detail::kMedianBins;
 using detail::parallel_rows;
-using detail::predict_and_compare;
 using detail::Work;
 
 // The median of a histogram's values over [0, top) (bin centres, to
@@ -71,7 +71,7 @@ double ratio_histogram_top(const Work& work, const FirstPassSums& first,
   detail::UniformHistogram fine(detail::kFineBins, fine_top);
   for (int row = 0; row < ratio.rows; ++row) {
     const float* r = ratio.ptr<float>(row);
-    const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+    const detail::RatioKnownRow ok = work.has_ratio(row);
     for (int col = 0; col < ratio.cols; ++col) {
       if (ok[col])
         fine.add(r[col]);
@@ -98,21 +98,26 @@ detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& f
   AmbientSums sums(out.lit_level, params.ratio_histogram.bins, ratio_top);
   const bool count_ratios = ratio_top > 0.0;
   parallel_rows(out.ratio.rows, sums, [&](const cv::Range& rows, AmbientSums& part) {
+    detail::LaneCounts lanes(part.ratios.bins());
+    std::vector<std::int32_t> bins(static_cast<size_t>(out.ratio.cols));
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
+      const detail::RatioKnownRow ok = work.has_ratio(row);
+      if (count_ratios) {
+        detail::ratio_bins(out.ratio.cols, r, ok, part.ratios.top(), part.ratios.scale(),
+                           part.ratios.bins(), bins.data());
+        for (int col = 0; col < out.ratio.cols; ++col)
+          lanes.add(bins[static_cast<size_t>(col)], col);
+      }
       for (int col = 0; col < out.ratio.cols; ++col) {
-        if (!ok[col])
-          continue;
-        if (count_ratios)
-          part.ratios.add(r[col]);
-        if (!(r[col] < dark))
+        if (!(r[col] < dark) || !ok[col])
           continue;
         const float c = work.cosine(row, col);
         if (c >= min_cosine)
           part.values.add(r[col] * c);
       }
     }
+    lanes.move_to(part.ratios);
   });
   out.ambient = histogram_median(sums.values, out.lit_level,
                                  std::max(1.0, params.min_shadow_fraction * known));
@@ -147,48 +152,97 @@ void choose_ratio_threshold(const FirstPassSums& first, const detail::UniformHis
 // ambient alone gives at that n . l. There the ambient is a large part of what
 // a lit pixel shows, so a single threshold on the ratio would miss the shadow.
 // Pixels without a normal are dark below the grey-level threshold. Writes the
-// dark pixels that are not attached (the cast candidates) as 1 into `cast`.
+// dark pixels that are not attached (the cast candidates) as 1 into `candidates`, else 0.
 void mark_cast_candidates(const CorrectedImage& image, const NormalMaps& maps, const Work& work,
-                          const ShadowParams& params, LampShadows& out) {
+                          const ShadowParams& params, const LampShadows& out, cv::Mat& candidates) {
   const double cap = params.max_grazing_threshold * out.lit_level;
-  const auto grey = static_cast<float>(out.grey.value);
+  const detail::CastRowLimits limits{detail::float_at_or_above(out.ratio_threshold),
+                                     detail::float_at_or_above(cap), out.ambient > 0.0,
+                                     static_cast<float>(out.grey.value)};
   cv::parallel_for_(cv::Range(0, out.ratio.rows), [&](const cv::Range& rows) {
+    std::vector<std::uint8_t> grazing(static_cast<size_t>(out.ratio.cols));
     for (int row = rows.start; row < rows.end; ++row) {
       const float* r = out.ratio.ptr<float>(row);
-      const std::uint8_t* ok = work.has_ratio.ptr<std::uint8_t>(row);
-      const float* value = image.value.ptr<float>(row);
-      const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
-      const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
-      const std::uint8_t* attached = out.attached.ptr<std::uint8_t>(row);
-      std::uint8_t* cast = out.cast.ptr<std::uint8_t>(row);
+      std::uint8_t* cast = candidates.ptr<std::uint8_t>(row);
+      const detail::CastRowInputs in{
+          r, image.valid.ptr<std::uint8_t>(row), maps.valid.ptr<std::uint8_t>(row),
+          out.attached.ptr<std::uint8_t>(row), image.value.ptr<float>(row)};
+      if (detail::mark_cast_row(out.ratio.cols, in, limits, cast, grazing.data()) == 0)
+        continue;
+      // Not below the image's threshold, not at or above the cap: below
+      // halfway between the lit level and the ambient at this n . l?
       for (int col = 0; col < out.ratio.cols; ++col) {
-        bool dark = false;
-        if (ok[col]) {
-          // Below the image's threshold a pixel is dark whatever its n . l;
-          // at or above the cap it is lit whatever its n . l.
-          dark = r[col] < out.ratio_threshold;
-          if (!dark && out.ambient > 0.0 && r[col] < cap) {
-            const double grazing = 0.5 * (out.lit_level + out.ambient / work.cosine(row, col));
-            dark = r[col] < std::max(out.ratio_threshold, std::min(grazing, cap));
-          }
-        } else if ((image_ok[col] & ~normal_ok[col]) != 0) {
-          dark = value[col] < grey;
-        }
-        cast[col] = dark && !attached[col] ? 1 : 0;
+        if (!grazing[static_cast<size_t>(col)])
+          continue;
+        const double level = 0.5 * (out.lit_level + out.ambient / work.cosine(row, col));
+        cast[col] = r[col] < std::max(out.ratio_threshold, std::min(level, cap)) ? 1 : 0;
       }
     }
   });
 }
 
-// Cast shadow without the 8-connected regions smaller than `min_area`: the
-// candidates (1) become 255 or 0 by region.
-void drop_small_regions(cv::Mat& cast, int min_area) {
-  const detail::Regions regions = detail::label_regions(cast);
-  std::vector<std::uint8_t> value(regions.area.size(), 0);
-  for (std::size_t label = 1; label < value.size(); ++label) {
-    value[label] = regions.area[label] >= min_area ? kOn : 0;
+// Checks the inputs of one lamp's detection.
+void check_shadow_inputs(const CorrectedImage& image, const NormalMaps& maps,
+                         const cv::Mat& world_mm) {
+  const cv::Size size = image.value.size();
+  if (world_mm.size() != size || world_mm.type() != CV_32FC2)
+    throw std::invalid_argument("shadow detection needs a CV_32FC2 world position per pixel");
+  if (maps.normals.size() != size || maps.albedo.size() != size || maps.valid.size() != size) {
+    throw std::invalid_argument("shadow detection needs normal maps the size of the image");
   }
-  detail::paint_regions(regions, value, cast);
+  if (static_cast<double>(image.value.total()) > detail::kMaxHistogramValues)
+    throw std::invalid_argument("shadow detection takes images of up to 2^32 - 1 pixels");
+}
+
+// One lamp's detection: its first pass's outputs, work and counts. Its work
+// points into it, so it stays where it was made.
+struct LampDetection {
+  LampDetection(const CorrectedImage& image, const NormalMaps& maps, const cv::Vec3d& lamp_mm,
+                const cv::Mat& world_mm, const ShadowParams& params)
+      : first(params.ratio_range) {
+    const cv::Size size = image.value.size();
+    // Every pixel of these is written by the first pass.
+    out.ratio.create(size, CV_32FC1);
+    out.attached.create(size, CV_8UC1);
+    out.valid.create(size, CV_8UC1);
+    work.image = &image;
+    work.attached = &out.attached;
+    work.world_mm = &world_mm;
+    work.maps = &maps;
+    work.lamp_mm = lamp_mm;
+  }
+  LampDetection(const LampDetection&) = delete;
+  LampDetection& operator=(const LampDetection&) = delete;
+  detail::FirstPassLamp first_pass(const CorrectedImage& image) {
+    return {&image, work.lamp_mm, &out, &first};
+  }
+  LampShadows out;
+  Work work;
+  FirstPassSums first;
+};
+
+// Everything after the first pass: the thresholds, the cast candidates and
+// the small regions dropped.
+void finish_detection(const CorrectedImage& image, const NormalMaps& maps,
+                      const ShadowParams& params, LampDetection& d) {
+  LampShadows& out = d.out;
+  d.first.finish();
+  const double ratio_top = ratio_histogram_top(d.work, d.first, params.ratio_histogram, out.ratio);
+  const detail::UniformHistogram ratios = measure_levels(d.work, d.first, params, ratio_top, out);
+  choose_ratio_threshold(d.first, ratios, ratio_top, params, out);
+
+  // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
+  // anyway) the paper's grey-level threshold decides.
+  if (d.first.no_normal > 0)
+    out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
+  // The candidates (1) are scratch, kept for the next lamp on this thread
+  // (fresh memory costs a page fault per 4 KB); the cast shadow is them
+  // without the 8-connected regions smaller than the minimum area.
+  thread_local cv::Mat candidates;
+  candidates.create(image.value.size(), CV_8UC1);
+  mark_cast_candidates(image, maps, d.work, params, out, candidates);
+  detail::keep_large_regions(candidates, params.min_cast_area_px, out.cast);
+  out.shadow = out.cast | out.attached;
 }
 
 }  // namespace
@@ -203,37 +257,39 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
 LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
                            const cv::Vec3d& lamp_mm, const cv::Mat& world_mm,
                            const ShadowParams& params) {
-  const cv::Size size = image.value.size();
-  if (world_mm.size() != size || world_mm.type() != CV_32FC2)
-    throw std::invalid_argument("shadow detection needs a CV_32FC2 world position per pixel");
-  if (maps.normals.size() != size || maps.albedo.size() != size || maps.valid.size() != size) {
-    throw std::invalid_argument("shadow detection needs normal maps the size of the image");
-  }
-  LampShadows out;
-  // Every pixel of these is written by the passes below.
-  out.ratio.create(size, CV_32FC1);
-  out.attached.create(size, CV_8UC1);
-  out.valid.create(size, CV_8UC1);
-  out.cast.create(size, CV_8UC1);
-  Work work;
-  work.has_ratio.create(size, CV_8UC1);
-  work.world_mm = &world_mm;
-  work.maps = &maps;
-  work.lamp_mm = lamp_mm;
-  FirstPassSums first(params.ratio_range);
-  predict_and_compare(image, maps, lamp_mm, world_mm, params, out, work, first);
-  first.finish();
-  const double ratio_top = ratio_histogram_top(work, first, params.ratio_histogram, out.ratio);
-  const detail::UniformHistogram ratios = measure_levels(work, first, params, ratio_top, out);
-  choose_ratio_threshold(first, ratios, ratio_top, params, out);
+  check_shadow_inputs(image, maps, world_mm);
+  LampDetection d(image, maps, lamp_mm, world_mm, params);
+  detail::predict_and_compare({d.first_pass(image)}, maps, world_mm, params);
+  finish_detection(image, maps, params, d);
+  return std::move(d.out);
+}
 
-  // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
-  // anyway) the paper's grey-level threshold decides.
-  if (first.no_normal > 0)
-    out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
-  mark_cast_candidates(image, maps, work, params, out);
-  drop_small_regions(out.cast, params.min_cast_area_px);
-  out.shadow = out.cast | out.attached;
+std::vector<LampShadows> detect_shadows(const std::vector<CorrectedImage>& images,
+                                        const NormalMaps& maps,
+                                        const std::vector<cv::Vec3d>& lamps_mm,
+                                        const cv::Mat& world_mm, const ShadowParams& params) {
+  if (images.size() != lamps_mm.size())
+    throw std::invalid_argument("shadow detection needs one lamp position per image");
+  std::deque<LampDetection> detections;  // never moved once made
+  std::vector<detail::FirstPassLamp> first;
+  for (size_t k = 0; k < images.size(); ++k) {
+    check_shadow_inputs(images[k], maps, world_mm);
+    detections.emplace_back(images[k], maps, lamps_mm[k], world_mm, params);
+    first.push_back(detections.back().first_pass(images[k]));
+  }
+  detail::predict_and_compare(first, maps, world_mm, params);
+  // The rest lamp by lamp, one per worker: its serial parts (histogram
+  // merges, region labelling) keep both cores busy that way.
+  cv::parallel_for_(cv::Range(0, static_cast<int>(images.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const auto lamp = static_cast<size_t>(k);
+      finish_detection(images[lamp], maps, params, detections[lamp]);
+    }
+  });
+  std::vector<LampShadows> out;
+  out.reserve(images.size());
+  for (LampDetection& d : detections)
+    out.push_back(std::move(d.out));
   return out;
 }
 

@@ -10,6 +10,7 @@
 
 #include "horizon/pipeline/geometry.hpp"
 #include "regions.hpp"
+#include "shadow_evidence.hpp"
 #include "shadow_first_pass.hpp"
 #include "threshold_parts.hpp"
 #include "uniform_histogram.hpp"
@@ -233,6 +234,13 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
     out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
   mark_cast_candidates(image, maps, work, params, out);
   drop_small_regions(out.cast, params.min_cast_area_px);
+  // Grazing light: each shadow grown toward the lamp up to where the light's
+  // path grazes the occluder (shadow_evidence.hpp).
+  if (params.terminator.enabled) {
+    const cv::Mat seeds = out.cast | out.attached;
+    detail::grow_to_terminator(image, maps, world_mm, lamp_mm, out.ambient, params.terminator,
+                               seeds, out.cast);
+  }
   out.shadow = out.cast | out.attached;
   return out;
 }

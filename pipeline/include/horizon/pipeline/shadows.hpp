@@ -19,6 +19,25 @@
 
 namespace horizon::pipeline {
 
+// Growth of each detected cast shadow toward the lamp over the pixels the
+// lamp grazes, up to where the light's path grazes the occluder
+// (docs/pipeline.md, "Growth to the terminator"; shadow_evidence.hpp).
+struct TerminatorGrowthParams {
+  bool enabled = true;
+  // Only pixels the lamp grazes: above this n . l a lit pixel's direct light
+  // is well above the light in shadow and the per-pixel test decides.
+  double max_cosine = 0.35;
+  // n . l must keep falling toward the lamp; it may rise by this much (the
+  // noise of n . l from a normal error of about 1 degree) before the walk
+  // has passed the grazing point.
+  double cosine_tolerance = 0.02;
+  // A pixel showing more than this multiple of the light in shadow (the
+  // image's ambient, in units of its albedo) is lit.
+  double max_ambient_multiple = 2.0;
+  // The longest growth from one shadow pixel.
+  int max_steps_px = 40;
+};
+
 struct ShadowParams {
   // Histogram of the ratio observed / predicted, over [0, ratio_range].
   ShadowThresholdParams ratio_histogram{256, 1.0, 2.0, 0.0005, 0.5, 0.5};
@@ -44,6 +63,8 @@ struct ShadowParams {
   double attached_max_cosine = 0.0;
   // Connected cast regions smaller than this many pixels are dropped (noise).
   int min_cast_area_px = 3;
+  // After the per-pixel test: cast shadow grown toward the grazing point.
+  TerminatorGrowthParams terminator;
 };
 
 struct LampShadows {

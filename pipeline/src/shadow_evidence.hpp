@@ -1,0 +1,34 @@
+#pragma once
+
+// Cast shadow grown toward the lamp over grazing pixels (shadows.cpp, after
+// the per-pixel test; docs/pipeline.md, "Growth to the terminator").
+//
+// Where the lamp grazes the surface (n . l near 0) a lit pixel receives
+// little more than a shadowed one, and the normal error is as large as n . l
+// itself, so no per-pixel test tells them apart: on plaster 70 % of the
+// missed cast pixels have n . l < 0.1. Geometry does. Along the light's path
+// a smooth occluder's shadow starts where the ray grazes it (n . l = 0), and
+// every pixel between that point and a shadowed pixel is in shadow too. Going
+// from a detected shadow toward the lamp, n . l falls toward that point and
+// rises again past it onto the lit side. So each detected shadow is extended
+// toward the lamp while n . l keeps falling (within a tolerance for its
+// noise), the lamp still grazes the pixel, and the pixel shows no more light
+// than a shadowed pixel gets.
+
+#include <opencv2/core.hpp>
+
+#include "horizon/pipeline/normals.hpp"
+#include "horizon/pipeline/reference.hpp"
+#include "horizon/pipeline/shadows.hpp"
+
+namespace horizon::pipeline::detail {
+
+// Adds the grown pixels to `cast` (255). `shadow_seeds` is the detected
+// shadow (cast or attached, non-zero); `ambient` the image's light in shadow
+// in units of the albedo (LampShadows::ambient): unknown (< 0) grows nothing.
+void grow_to_terminator(const CorrectedImage& image, const NormalMaps& maps,
+                        const cv::Mat& world_mm, const cv::Vec3d& lamp_mm, double ambient,
+                        const TerminatorGrowthParams& params, const cv::Mat& shadow_seeds,
+                        cv::Mat& cast);
+
+}  // namespace horizon::pipeline::detail

@@ -19,11 +19,18 @@
 
 namespace horizon::pipeline {
 
-// Growth of each detected cast shadow toward the lamp over the pixels the
-// lamp grazes, up to where the light's path grazes the occluder
-// (docs/pipeline.md, "Growth to the terminator"; shadow_evidence.hpp).
-struct TerminatorGrowthParams {
-  bool enabled = true;
+// Shadow tests for the pixels the lamp grazes (docs/pipeline.md, "Grazing
+// light"; shadow_evidence.hpp).
+struct GrazingShadowParams {
+  // The lamps all stand at about one elevation, so photometric stereo takes
+  // the light in shadow (stray light, interreflection) for part of n_z: the
+  // fit's albedo and n . l are too high where the lamp grazes. With the
+  // image's ambient known, both are taken back out and a pixel is in shadow
+  // below halfway between what it would show in shadow and lit.
+  bool ambient_model = true;
+  // Each detected shadow grown toward the lamp over the pixels the lamp
+  // grazes, up to where the light's path grazes the occluder.
+  bool grow_to_terminator = true;
   // Only pixels the lamp grazes: above this n . l a lit pixel's direct light
   // is well above the light in shadow and the per-pixel test decides.
   double max_cosine = 0.35;
@@ -63,8 +70,9 @@ struct ShadowParams {
   double attached_max_cosine = 0.0;
   // Connected cast regions smaller than this many pixels are dropped (noise).
   int min_cast_area_px = 3;
-  // After the per-pixel test: cast shadow grown toward the grazing point.
-  TerminatorGrowthParams terminator;
+  // Where the lamp grazes the surface: the ambient-aware test and the growth
+  // of shadows toward the grazing point.
+  GrazingShadowParams grazing;
 };
 
 struct LampShadows {

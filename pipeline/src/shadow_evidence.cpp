@@ -95,56 +95,7 @@ bool faces_lit_side(const GrowthInputs& in, int row, int col) {
   return !in.is_seed(next_row, next_col);
 }
 
-// The ambient model's shadow test at one pixel: `fitted` = b . l (the fit's
-// albedo times its n . l), `albedo` = |b|, `fitted_nz` = b_z / |b|, `lamp_z`
-// the lamp direction's l_z.
-bool below_ambient_midpoint(float observed, float fitted, float albedo, float fitted_nz,
-                            float lamp_z, float ambient) {
-  const float g = ambient / lamp_z;
-  if (!(g < 1.0F) || albedo <= 0.0F)
-    return false;
-  // rho^2 (1 - g^2) + 2 rho g b_z - |b|^2 = 0, the positive root.
-  const float bz = albedo * fitted_nz;
-  const float rho =
-      (-g * bz + std::sqrt(g * g * bz * bz + (1.0F - g * g) * albedo * albedo)) / (1.0F - g * g);
-  const float in_shadow = rho * ambient;
-  // The pixel's own n . l is (fitted - in_shadow) / rho: at or below 0 it
-  // faces away from the lamp and only the attached test may call it so.
-  if (!(fitted > in_shadow))
-    return false;
-  return observed < 0.5F * (fitted + in_shadow);
-}
-
 }  // namespace
-
-void mark_ambient_model_candidates(const CorrectedImage& image, const NormalMaps& maps,
-                                   const cv::Mat& world_mm, const cv::Vec3d& lamp_mm,
-                                   double ambient, const cv::Mat& attached, cv::Mat& cast) {
-  if (ambient <= 0.0)
-    return;
-  const auto a = static_cast<float>(ambient);
-  cv::parallel_for_(cv::Range(0, cast.rows), [&](const cv::Range& rows) {
-    for (int row = rows.start; row < rows.end; ++row) {
-      const float* value = image.value.ptr<float>(row);
-      const std::uint8_t* image_ok = image.valid.ptr<std::uint8_t>(row);
-      const std::uint8_t* normal_ok = maps.valid.ptr<std::uint8_t>(row);
-      const float* albedo = maps.albedo.ptr<float>(row);
-      const cv::Vec3f* normal = maps.normals.ptr<cv::Vec3f>(row);
-      const cv::Vec2f* world = world_mm.ptr<cv::Vec2f>(row);
-      const std::uint8_t* faces_away = attached.ptr<std::uint8_t>(row);
-      std::uint8_t* candidate = cast.ptr<std::uint8_t>(row);
-      for (int col = 0; col < cast.cols; ++col) {
-        if (candidate[col] || faces_away[col] || !image_ok[col] || !normal_ok[col])
-          continue;
-        const LampRay ray = lamp_ray(lamp_mm, world[col][0], world[col][1]);
-        const float fitted = albedo[col] * normal[col].dot(ray.direction);
-        if (below_ambient_midpoint(value[col], fitted, albedo[col], normal[col][2],
-                                   ray.direction[2], a))
-          candidate[col] = 1;
-      }
-    }
-  });
-}
 
 void grow_to_terminator(const CorrectedImage& image, const NormalMaps& maps,
                         const cv::Mat& world_mm, const cv::Vec3d& lamp_mm, double ambient,

@@ -1,21 +1,12 @@
 #pragma once
 
-// Shadow tests for the pixels the lamp grazes (shadows.cpp, around the
-// per-pixel test; docs/pipeline.md, "Grazing light").
+// Cast shadow grown toward the lamp over the pixels the lamp grazes
+// (shadows.cpp, after the per-pixel test; docs/pipeline.md, "Grazing light").
 //
 // Where the lamp grazes the surface (n . l near 0) a lit pixel receives
 // little more than a shadowed one, and the normal error is as large as n . l
 // itself: on plaster 70 % of the cast pixels the per-pixel test missed had
-// n . l < 0.1. Two things help there.
-//
-// The ambient model. Every pixel also receives light that is not the lamp's
-// (stray light, interreflection): I = rho (n . l + A). With the lamps at one
-// elevation l_z, photometric stereo fits b = rho (n + (A / l_z) z) and cannot
-// tell A from n_z, so its albedo |b| and its n . l are too high, most where
-// n . l is small. With the image's ambient A measured in its shadows, rho is
-// the root of |b - rho (A / l_z) z| = rho, the pixel's own n . l is
-// b . l / rho - A, and it is in shadow below halfway between rho A (shadow)
-// and b . l (lit).
+// n . l < 0.1. Geometry helps there.
 //
 // Growth to the terminator. Along the light's path a smooth occluder's
 // shadow starts where the ray grazes it (n . l = 0), and every pixel between
@@ -33,12 +24,6 @@
 #include "horizon/pipeline/shadows.hpp"
 
 namespace horizon::pipeline::detail {
-
-// Marks as cast candidates (1 in `cast`) the pixels with a normal, not
-// attached, that the ambient model puts in shadow. `ambient` as below.
-void mark_ambient_model_candidates(const CorrectedImage& image, const NormalMaps& maps,
-                                   const cv::Mat& world_mm, const cv::Vec3d& lamp_mm,
-                                   double ambient, const cv::Mat& attached, cv::Mat& cast);
 
 // Adds the grown pixels to `cast` (255). `shadow_seeds` is the detected
 // shadow (cast or attached, non-zero); `ambient` the image's light in shadow

@@ -233,13 +233,9 @@ LampShadows detect_shadows(const CorrectedImage& image, const NormalMaps& maps,
   if (first.no_normal > 0)
     out.grey = histogram_threshold(image.value, image.valid, params.grey_histogram);
   mark_cast_candidates(image, maps, work, params, out);
-  // Grazing light (shadow_evidence.hpp): the ambient model's test, then each
-  // shadow grown toward the lamp up to where the light's path grazes the occluder.
-  if (params.grazing.ambient_model) {
-    detail::mark_ambient_model_candidates(image, maps, world_mm, lamp_mm, out.ambient, out.attached,
-                                          out.cast);
-  }
   drop_small_regions(out.cast, params.min_cast_area_px);
+  // Grazing light: each shadow grown toward the lamp up to where the light's
+  // path grazes the occluder (shadow_evidence.hpp).
   if (params.grazing.grow_to_terminator) {
     const cv::Mat seeds = out.cast | out.attached;
     detail::grow_to_terminator(image, maps, world_mm, lamp_mm, out.ambient, params.grazing, seeds,

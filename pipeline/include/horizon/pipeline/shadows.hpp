@@ -19,15 +19,9 @@
 
 namespace horizon::pipeline {
 
-// Shadow tests for the pixels the lamp grazes (docs/pipeline.md, "Grazing
+// Shadows where the lamp grazes the surface (docs/pipeline.md, "Grazing
 // light"; shadow_evidence.hpp).
 struct GrazingShadowParams {
-  // The lamps all stand at about one elevation, so photometric stereo takes
-  // the light in shadow (stray light, interreflection) for part of n_z: the
-  // fit's albedo and n . l are too high where the lamp grazes. With the
-  // image's ambient known, both are taken back out and a pixel is in shadow
-  // below halfway between what it would show in shadow and lit.
-  bool ambient_model = true;
   // Each detected shadow grown toward the lamp over the pixels the lamp
   // grazes, up to where the light's path grazes the occluder.
   bool grow_to_terminator = true;
@@ -70,8 +64,7 @@ struct ShadowParams {
   double attached_max_cosine = 0.0;
   // Connected cast regions smaller than this many pixels are dropped (noise).
   int min_cast_area_px = 3;
-  // Where the lamp grazes the surface: the ambient-aware test and the growth
-  // of shadows toward the grazing point.
+  // Where the lamp grazes the surface: shadows grown toward the grazing point.
   GrazingShadowParams grazing;
 };
 

@@ -62,8 +62,7 @@ cv::Point2d lamp_step_px(const GrowthInputs& in, int row, int col) {
 // unlit. Stops at the image's edge, another shadow pixel or the first pixel
 // that fails.
 void walk_toward_lamp(const GrowthInputs& in, const GrazingShadowParams& params, int row, int col,
-                      std::vector<cv::Point>& grown) {
-  const cv::Point2d step = lamp_step_px(in, row, col);
+                      cv::Point2d step, std::vector<cv::Point>& grown) {
   float lowest = in.cosine_at(row, col);
   cv::Point last(col, row);
   for (int t = 1; t <= params.max_steps_px; ++t) {
@@ -84,10 +83,22 @@ void walk_toward_lamp(const GrowthInputs& in, const GrazingShadowParams& params,
   }
 }
 
-// A shadow pixel whose nearest pixel toward the lamp is not in shadow: where
-// a walk starts.
-bool faces_lit_side(const GrowthInputs& in, int row, int col) {
-  const cv::Point2d step = lamp_step_px(in, row, col);
+// A shadow pixel with a neighbour out of shadow: only there can the pixel
+// toward the lamp be out of shadow (checked first: it is cheaper than the
+// lamp direction).
+bool on_shadow_edge(const GrowthInputs& in, int row, int col) {
+  for (int r = std::max(row - 1, 0); r <= std::min(row + 1, in.seeds.rows - 1); ++r) {
+    for (int c = std::max(col - 1, 0); c <= std::min(col + 1, in.seeds.cols - 1); ++c) {
+      if (!in.is_seed(r, c))
+        return true;
+    }
+  }
+  return false;
+}
+
+// A shadow pixel whose nearest pixel along `step` (toward the lamp) is not
+// in shadow: where a walk starts.
+bool faces_lit_side(const GrowthInputs& in, int row, int col, cv::Point2d step) {
   const int next_col = static_cast<int>(std::lround(col + step.x));
   const int next_row = static_cast<int>(std::lround(row + step.y));
   if (next_col < 0 || next_row < 0 || next_col >= in.seeds.cols || next_row >= in.seeds.rows)
@@ -115,8 +126,11 @@ void grow_to_terminator(const CorrectedImage& image, const NormalMaps& maps,
     for (int row = rows.start; row < rows.end; ++row) {
       const std::uint8_t* seed = shadow_seeds.ptr<std::uint8_t>(row);
       for (int col = 0; col < cast.cols; ++col) {
-        if (seed[col] != 0 && in.has_normal(row, col) && faces_lit_side(in, row, col))
-          walk_toward_lamp(in, params, row, col, part);
+        if (seed[col] == 0 || !in.has_normal(row, col) || !on_shadow_edge(in, row, col))
+          continue;
+        const cv::Point2d step = lamp_step_px(in, row, col);
+        if (faces_lit_side(in, row, col, step))
+          walk_toward_lamp(in, params, row, col, step, part);
       }
     }
     const std::lock_guard<std::mutex> lock(merging);

@@ -75,16 +75,16 @@ TEST_P(HorizonMapsOnTheBench, PredictCastShadows) {
   }
 }
 
-// Measured (docs/quality.md): captured 0.90 / 0.98 / 0.95 / 0.55, novel
-// 0.66 / 0.70 / 0.76 / 0.09 (small-objects, tall-boxes, grooves, plaster).
+// Measured (docs/quality.md): captured 0.91 / 0.98 / 0.95 / 0.60, novel
+// 0.67 / 0.70 / 0.78 / 0.12 (small-objects, tall-boxes, grooves, plaster).
 // The targets: captured >= 0.85 (plaster 0.70), novel >= 0.65 on
 // small-objects and tall-boxes; plaster's captured figure falls short
 // (docs/quality.md says why), so its floor holds the measured level.
 INSTANTIATE_TEST_SUITE_P(Presets, HorizonMapsOnTheBench,
-                         testing::Values(Floors{"small-objects", 0.88, 0.65, true},
+                         testing::Values(Floors{"small-objects", 0.88, 0.66, true},
                                          Floors{"tall-boxes", 0.96, 0.68, true},
-                                         Floors{"grooves", 0.92, 0.74, true},
-                                         Floors{"plaster", 0.52, -1.0, false}),
+                                         Floors{"grooves", 0.92, 0.76, true},
+                                         Floors{"plaster", 0.57, -1.0, false}),
                          case_name);
 
 // The paper's Fig. 16: on grooves the 12 mm raised area's shadow must not be

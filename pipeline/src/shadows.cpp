@@ -11,6 +11,7 @@
 
 #include "horizon/pipeline/geometry.hpp"
 #include "regions.hpp"
+#include "shadow_evidence.hpp"
 #include "shadow_first_pass.hpp"
 #include "threshold_parts.hpp"
 #include "uniform_histogram.hpp"
@@ -242,6 +243,13 @@ void finish_detection(const CorrectedImage& image, const NormalMaps& maps,
   candidates.create(image.value.size(), CV_8UC1);
   mark_cast_candidates(image, maps, d.work, params, out, candidates);
   detail::keep_large_regions(candidates, params.min_cast_area_px, out.cast);
+  // Grazing light: each shadow grown toward the lamp up to where the light's
+  // path grazes the occluder (shadow_evidence.hpp).
+  if (params.grazing.grow_to_terminator) {
+    const cv::Mat seeds = out.cast | out.attached;
+    detail::grow_to_terminator(image, maps, *d.work.world_mm, d.work.lamp_mm, out.ambient,
+                               params.grazing, seeds, out.cast);
+  }
   out.shadow = out.cast | out.attached;
 }
 

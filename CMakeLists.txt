@@ -6,6 +6,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Never contract a*b+c into one fused multiply-add: GCC does by default on any
+# target that has FMA (aarch64, as on a Raspberry Pi; x86-64-v3), and the
+# rounding then differs from the x86-64 baseline's, so the same session would
+# give different maps on the bench's Pi and on a lab workstation.
+add_compile_options(-ffp-contract=off)
+
 option(HORIZON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(HORIZON_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

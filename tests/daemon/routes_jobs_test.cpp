@@ -142,6 +142,26 @@ TEST_F(RoutesCaptured, TheEventStreamReplaysTheJobsFromTheStart) {
   EXPECT_NE(received.find("event: job_done\n"), std::string::npos);
 }
 
+// A browser's EventSource reconnects to the URL it first opened, with the id
+// of the last event it got in Last-Event-ID: the stream resumes after that
+// one rather than replaying the history again.
+TEST_F(RoutesCaptured, AReconnectingEventSourceResumesAfterItsLastEventId) {
+  std::string received;
+  auto client = daemon().client();
+  const httplib::Headers resume{{"Last-Event-ID", "3"}};
+  client->Get("/events?after=0", resume, [&](const char* data, std::size_t length) {
+    received.append(data, length);
+    return received.find("\n\n") == std::string::npos;  // the first event is enough
+  });
+  EXPECT_EQ(received.rfind("id: 4\n", 0), 0U) << received.substr(0, 200);
+
+  const httplib::Headers bad{{"Last-Event-ID", "three"}};
+  const httplib::Result refused = client->Get("/events", bad);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 400);
+  EXPECT_NE(refused->body.find("Last-Event-ID"), std::string::npos) << refused->body;
+}
+
 TEST_F(RoutesCaptured, AnIdleStreamSendsKeepAliveComments) {
   std::string received;
   auto client = daemon().client();

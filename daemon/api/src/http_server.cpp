@@ -59,6 +59,9 @@ ApiRequest to_api(const httplib::Request& req) {
     out.query.emplace(key, value);
   }
   out.body = req.body;
+  if (req.has_header("Last-Event-ID")) {
+    out.last_event_id = req.get_header_value("Last-Event-ID");
+  }
   return out;
 }
 

@@ -1,4 +1,6 @@
-// GET /events?after=N: the event bus as server-sent events.
+// GET /events?after=N: the event bus as server-sent events. A browser's
+// EventSource that reconnects sends Last-Event-ID, which then says where to
+// resume (the URL's ?after= is the one it first opened with).
 
 #include "routes_internal.hpp"
 
@@ -7,7 +9,9 @@ namespace horizon::daemon::api::detail {
 namespace {
 
 std::uint64_t after_of(const RouteContext& context, const ApiRequest& request) {
-  const std::optional<std::string> after = request.query_value("after");
+  const bool resuming = request.last_event_id.has_value();
+  const std::optional<std::string> after =
+      resuming ? request.last_event_id : request.query_value("after");
   if (!after) {
     return context.events.last_sequence();  // only new events
   }
@@ -19,9 +23,10 @@ std::uint64_t after_of(const RouteContext& context, const ApiRequest& request) {
     used = 0;
   }
   if (after->empty() || used != after->size() || after->front() == '-') {
-    throw ApiError(
-        400, "invalid_argument",
-        "after must be an event number (0 for the whole history), not \"" + *after + "\"");
+    throw ApiError(400, "invalid_argument",
+                   std::string(resuming ? "the Last-Event-ID header" : "after") +
+                       " must be an event number (0 for the whole history), not \"" + *after +
+                       "\"");
   }
   return value;
 }

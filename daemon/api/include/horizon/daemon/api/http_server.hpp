@@ -38,6 +38,9 @@ struct ApiRequest {
   std::vector<std::string> captures;  // the route pattern's groups, in order
   std::map<std::string, std::string> query;
   std::string body;
+  // The Last-Event-ID header: a browser's EventSource sends it when it
+  // reconnects to an event stream, with the id of the last event it got.
+  std::optional<std::string> last_event_id;
 
   // The body as JSON: {} when empty; ApiError 400 "malformed_json" otherwise.
   nlohmann::json json() const;

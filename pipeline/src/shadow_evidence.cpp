@@ -6,36 +6,29 @@
 #include <mutex>
 #include <vector>
 
-#include "horizon/pipeline/geometry.hpp"
-
 namespace horizon::pipeline::detail {
 namespace {
 
 constexpr std::uint8_t kGrown = 255;
 
-// What one walk toward the lamp reads, per pixel.
+// What one walk toward the lamp reads, per pixel: the first pass's inputs
+// (its n . l, computed the same way) and the detected shadow.
 struct GrowthInputs {
-  const CorrectedImage& image;
-  const NormalMaps& maps;
-  const cv::Mat& world_mm;
+  const Work& work;
   const cv::Mat& seeds;
-  cv::Vec3d lamp_mm;
   float max_irradiance;  // in units of the albedo
 
-  float cosine_at(int row, int col) const {
-    const cv::Vec2f& world = world_mm.ptr<cv::Vec2f>(row)[col];
-    const LampRay ray = lamp_ray(lamp_mm, world[0], world[1]);
-    return maps.normals.ptr<cv::Vec3f>(row)[col].dot(ray.direction);
-  }
+  const cv::Mat& world_mm() const { return *work.world_mm; }
+  float cosine_at(int row, int col) const { return work.cosine(row, col); }
   bool has_normal(int row, int col) const {
-    return image.valid.ptr<std::uint8_t>(row)[col] != 0 &&
-           maps.valid.ptr<std::uint8_t>(row)[col] != 0;
+    return work.image->valid.ptr<std::uint8_t>(row)[col] != 0 &&
+           work.maps->valid.ptr<std::uint8_t>(row)[col] != 0;
   }
   // No more light than a shadowed pixel gets (the albedo is positive
   // wherever there is a normal).
   bool looks_unlit(int row, int col) const {
-    const float albedo = maps.albedo.ptr<float>(row)[col];
-    return albedo > 0.0F && image.value.ptr<float>(row)[col] < max_irradiance * albedo;
+    const float albedo = work.maps->albedo.ptr<float>(row)[col];
+    return albedo > 0.0F && work.image->value.ptr<float>(row)[col] < max_irradiance * albedo;
   }
   bool is_seed(int row, int col) const { return seeds.ptr<std::uint8_t>(row)[col] != 0; }
 };
@@ -43,15 +36,15 @@ struct GrowthInputs {
 // Pixel-space unit vector toward the lamp's foot point at a pixel, through
 // the world positions of its neighbours (the homography's local Jacobian).
 cv::Point2d lamp_step_px(const GrowthInputs& in, int row, int col) {
-  const int c1 = col + 1 < in.world_mm.cols ? col + 1 : col - 1;
-  const int r1 = row + 1 < in.world_mm.rows ? row + 1 : row - 1;
-  const cv::Vec2f p = in.world_mm.ptr<cv::Vec2f>(row)[col];
-  const cv::Vec2f along_col =
-      (in.world_mm.ptr<cv::Vec2f>(row)[c1] - p) * static_cast<float>(c1 - col);
-  const cv::Vec2f along_row =
-      (in.world_mm.ptr<cv::Vec2f>(r1)[col] - p) * static_cast<float>(r1 - row);
+  const cv::Mat& world_mm = in.world_mm();
+  const cv::Vec3d& lamp_mm = in.work.lamp_mm;
+  const int c1 = col + 1 < world_mm.cols ? col + 1 : col - 1;
+  const int r1 = row + 1 < world_mm.rows ? row + 1 : row - 1;
+  const cv::Vec2f p = world_mm.ptr<cv::Vec2f>(row)[col];
+  const cv::Vec2f along_col = (world_mm.ptr<cv::Vec2f>(row)[c1] - p) * static_cast<float>(c1 - col);
+  const cv::Vec2f along_row = (world_mm.ptr<cv::Vec2f>(r1)[col] - p) * static_cast<float>(r1 - row);
   const cv::Matx22d jacobian(along_col[0], along_row[0], along_col[1], along_row[1]);
-  const cv::Vec2d v = jacobian.inv() * cv::Vec2d(in.lamp_mm[0] - p[0], in.lamp_mm[1] - p[1]);
+  const cv::Vec2d v = jacobian.inv() * cv::Vec2d(lamp_mm[0] - p[0], lamp_mm[1] - p[1]);
   const double n = std::max(std::hypot(v[0], v[1]), 1e-12);
   return {v[0] / n, v[1] / n};
 }
@@ -108,15 +101,12 @@ bool faces_lit_side(const GrowthInputs& in, int row, int col, cv::Point2d step) 
 
 }  // namespace
 
-void grow_to_terminator(const CorrectedImage& image, const NormalMaps& maps,
-                        const cv::Mat& world_mm, const cv::Vec3d& lamp_mm, double ambient,
-                        const GrazingShadowParams& params, const cv::Mat& shadow_seeds,
-                        cv::Mat& cast) {
+void grow_to_terminator(const Work& work, double ambient, const GrazingShadowParams& params,
+                        const cv::Mat& shadow_seeds, cv::Mat& cast) {
   if (!params.grow_to_terminator || ambient <= 0.0)
     return;
-  const GrowthInputs in{image,    maps,
-                        world_mm, shadow_seeds,
-                        lamp_mm,  static_cast<float>(params.max_ambient_multiple * ambient)};
+  const GrowthInputs in{work, shadow_seeds,
+                        static_cast<float>(params.max_ambient_multiple * ambient)};
   // Walks read only the seeds, so they are independent: each range collects
   // its pixels, painted once every walk is done (the same result in any order).
   std::vector<cv::Point> grown;

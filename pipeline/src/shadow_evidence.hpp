@@ -19,18 +19,17 @@
 
 #include <opencv2/core.hpp>
 
-#include "horizon/pipeline/normals.hpp"
-#include "horizon/pipeline/reference.hpp"
 #include "horizon/pipeline/shadows.hpp"
+#include "shadow_first_pass.hpp"
 
 namespace horizon::pipeline::detail {
 
-// Adds the grown pixels to `cast` (255). `shadow_seeds` is the detected
-// shadow (cast or attached, non-zero); `ambient` the image's light in shadow
-// in units of the albedo (LampShadows::ambient): unknown (< 0) grows nothing.
-void grow_to_terminator(const CorrectedImage& image, const NormalMaps& maps,
-                        const cv::Mat& world_mm, const cv::Vec3d& lamp_mm, double ambient,
-                        const GrazingShadowParams& params, const cv::Mat& shadow_seeds,
-                        cv::Mat& cast);
+// Adds the grown pixels to `cast` (255). `work` holds the lamp's image,
+// normals, world positions and position, as the first pass read them;
+// `shadow_seeds` is the detected shadow (cast or attached, non-zero);
+// `ambient` the image's light in shadow in units of the albedo
+// (LampShadows::ambient): unknown (< 0) grows nothing.
+void grow_to_terminator(const Work& work, double ambient, const GrazingShadowParams& params,
+                        const cv::Mat& shadow_seeds, cv::Mat& cast);
 
 }  // namespace horizon::pipeline::detail

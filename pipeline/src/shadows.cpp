@@ -247,8 +247,7 @@ void finish_detection(const CorrectedImage& image, const NormalMaps& maps,
   // path grazes the occluder (shadow_evidence.hpp).
   if (params.grazing.grow_to_terminator) {
     const cv::Mat seeds = out.cast | out.attached;
-    detail::grow_to_terminator(image, maps, *d.work.world_mm, d.work.lamp_mm, out.ambient,
-                               params.grazing, seeds, out.cast);
+    detail::grow_to_terminator(d.work, out.ambient, params.grazing, seeds, out.cast);
   }
   out.shadow = out.cast | out.attached;
 }

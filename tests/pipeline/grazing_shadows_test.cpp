@@ -10,9 +10,12 @@
 #include "analytic_bench.hpp"
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/shadows.hpp"
+#include "mask_iou.hpp"
 
 namespace horizon::pipeline {
 namespace {
+
+using horizon::testing::mask_iou;
 
 const cv::Size kSceneSize(320, 240);
 const cv::Matx33d kSceneH = testing::test_homography(kSceneSize, 0.1);
@@ -83,12 +86,6 @@ GrazingScene grazing_scene() {
   return s;
 }
 
-double grazing_iou(const cv::Mat& a, const cv::Mat& b) {
-  const double both = cv::countNonZero(a & b);
-  const double any = cv::countNonZero(a | b);
-  return any > 0 ? both / any : 1.0;
-}
-
 TEST(GrazingShadows, GrowthRecoversTheShadowBehindTheGrazingPoint) {
   const GrazingScene s = grazing_scene();
   ShadowParams without;
@@ -96,10 +93,10 @@ TEST(GrazingShadows, GrowthRecoversTheShadowBehindTheGrazingPoint) {
   const LampShadows before = detect_shadows(s.image, s.maps, kGrazingLamp, kSceneH, without);
   const LampShadows after = detect_shadows(s.image, s.maps, kGrazingLamp, kSceneH);
   // The pixel's own test finds the ground and the steeper half of the slope only.
-  EXPECT_LE(grazing_iou(before.cast, s.truth), 0.9);
+  EXPECT_LE(mask_iou(before.cast, s.truth), 0.9);
   EXPECT_EQ(cv::countNonZero(before.cast.rowRange(kGrazing, kGrazing + 3)), 0);
   EXPECT_GT(after.ambient, 0.0);
-  EXPECT_DOUBLE_EQ(grazing_iou(after.cast, s.truth), 1.0);
+  EXPECT_DOUBLE_EQ(mask_iou(after.cast, s.truth), 1.0);
 }
 
 TEST(GrazingShadows, GrowthStopsAtTheGrazingPoint) {

@@ -4,9 +4,12 @@
 
 #include "analytic_bench.hpp"
 #include "horizon/pipeline/geometry.hpp"
+#include "mask_iou.hpp"
 
 namespace horizon::pipeline {
 namespace {
+
+using horizon::testing::mask_iou;
 
 const cv::Size kSize(320, 240);
 const cv::Matx33d kH = testing::test_homography(kSize, 0.1);
@@ -42,18 +45,12 @@ CorrectedImage observe(const NormalMaps& maps, const cv::Mat& shadow, double sha
   return image;
 }
 
-double iou(const cv::Mat& a, const cv::Mat& b) {
-  const double both = cv::countNonZero(a & b);
-  const double any = cv::countNonZero(a | b);
-  return any > 0 ? both / any : 1.0;
-}
-
 TEST(Shadows, PrintedDarkSquaresAreNotShadow) {
   const NormalMaps maps = printed_plane();
   cv::Mat truth = cv::Mat::zeros(kSize, CV_8UC1);
   truth(cv::Rect(50, 60, 90, 35)) = 255;  // over both dark and light squares
   const LampShadows s = detect_shadows(observe(maps, truth, 0.15), maps, kNorthLamp, kH);
-  EXPECT_DOUBLE_EQ(iou(s.cast, truth), 1.0);
+  EXPECT_DOUBLE_EQ(mask_iou(s.cast, truth), 1.0);
   EXPECT_EQ(cv::countNonZero(s.attached), 0);
   EXPECT_GT(s.ratio_threshold, 0.15);
   EXPECT_LT(s.ratio_threshold, 1.0);
@@ -68,8 +65,8 @@ TEST(Shadows, ThresholdRisesWithTheShadowLevel) {
   const LampShadows dim = detect_shadows(observe(maps, truth, 0.1), maps, kNorthLamp, kH);
   const LampShadows bright = detect_shadows(observe(maps, truth, 0.4), maps, kNorthLamp, kH);
   EXPECT_GT(bright.ratio_threshold, dim.ratio_threshold);
-  EXPECT_DOUBLE_EQ(iou(bright.cast, truth), 1.0);
-  EXPECT_DOUBLE_EQ(iou(dim.cast, truth), 1.0);
+  EXPECT_DOUBLE_EQ(mask_iou(bright.cast, truth), 1.0);
+  EXPECT_DOUBLE_EQ(mask_iou(dim.cast, truth), 1.0);
 }
 
 TEST(Shadows, FacingAwayIsAttachedNotCast) {
@@ -82,9 +79,9 @@ TEST(Shadows, FacingAwayIsAttachedNotCast) {
   const LampShadows s = detect_shadows(observe(maps, none, 0.0), maps, kNorthLamp, kH);
   cv::Mat band = cv::Mat::zeros(kSize, CV_8UC1);
   band(cv::Rect(0, 100, kSize.width, 10)) = 255;
-  EXPECT_DOUBLE_EQ(iou(s.attached, band), 1.0);
+  EXPECT_DOUBLE_EQ(mask_iou(s.attached, band), 1.0);
   EXPECT_EQ(cv::countNonZero(s.cast), 0);
-  EXPECT_DOUBLE_EQ(iou(s.shadow, band), 1.0);
+  EXPECT_DOUBLE_EQ(mask_iou(s.shadow, band), 1.0);
 }
 
 TEST(Shadows, DropsCastRegionsBelowTheMinimumSize) {

@@ -13,6 +13,8 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+# Boost.Beast and Boost.Asio (header-only): horizond's HTTP server (daemon/api).
+find_package(Boost 1.74 REQUIRED)
 
 # libgpiodcxx.pc does not pull in -lgpiod, so both modules are named.
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiodcxx libgpiod)

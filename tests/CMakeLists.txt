@@ -48,6 +48,11 @@ endfunction()
 add_library(horizon_test_scratch support/scratch_dir.cpp)
 target_include_directories(horizon_test_scratch PUBLIC support)
 target_link_libraries(horizon_test_scratch PRIVATE horizon_warnings)
+# Raw, slow and crowded HTTP clients (support/hostile_client.hpp): the HTTP
+# layer's tests, the soak and the siege benchmark attack horizond with them.
+add_library(horizon_test_hostile support/hostile_client.cpp)
+target_include_directories(horizon_test_hostile PUBLIC support)
+target_link_libraries(horizon_test_hostile PUBLIC Threads::Threads PRIVATE horizon_warnings)
 # Closed-form test scenes for the pipeline, shared by its tests and benchmarks.
 add_library(horizon_test_support support/analytic_bench.cpp)
 target_include_directories(horizon_test_support PUBLIC support)
@@ -68,7 +73,8 @@ horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 # are tests/daemon/store_*.cpp.
 # horizon_tools: the sequencer's capture is compared with a synthetic session.
 horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
-                   horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB)
+                   horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB
+                   horizon_test_hostile)
 # The sd_notify test runs the real horizond.
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")

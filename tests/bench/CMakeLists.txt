@@ -10,6 +10,10 @@ foreach(source ${HORIZON_BENCH_SOURCES})
   if(TARGET horizon_sim)
     target_link_libraries(${bench_name} PRIVATE horizon_sim)
   endif()
+  # A command that attacks a running horizond (docs/reliability.md).
+  if(bench_name STREQUAL "http_siege")
+    target_link_libraries(${bench_name} PRIVATE horizon_test_hostile)
+  endif()
   # The daemon's capture chain (sequencer, store) on the sim bench.
   if(bench_name STREQUAL "capture_bench")
     target_link_libraries(${bench_name} PRIVATE horizon_daemon_core horizon_daemon_store

@@ -4,104 +4,41 @@
 
 #include "horizon/daemon/api/http_server.hpp"
 
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <thread>
+
+#include "hostile_client.hpp"
+#include "http_test_server.hpp"
+#include "routes_fixtures.hpp"
 
 namespace horizon::daemon::api {
 namespace {
 
+namespace testing = horizon::testing;
+
 using namespace std::chrono_literals;
 
-// Sends raw bytes (requests httplib's client would never send) and reads the
-// reply until the server closes or `wait` passes.
-std::string raw_exchange(int port, const std::string& request, std::chrono::seconds wait = 3s) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  timeval timeout{static_cast<time_t>(wait.count()), 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-    ::close(fd);
-    return "";
-  }
-  ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
-  std::string reply;
-  char buffer[4096];
-  for (;;) {
-    const ssize_t got = ::recv(fd, buffer, sizeof buffer, 0);
-    if (got <= 0) {
-      break;
-    }
-    reply.append(buffer, static_cast<std::size_t>(got));
-    if (reply.find("\r\n\r\n") != std::string::npos && reply.find("}") != std::string::npos) {
-      break;  // the JSON error bodies are small: one read holds them
-    }
-  }
-  ::close(fd);
-  return reply;
+std::string raw_exchange(int port, const std::string& request) {
+  return testing::timed_request(port, request, 3s).text;
 }
 
 class HttpServerTest : public ::testing::Test {
  protected:
   void start(HttpSettings settings = {}) {
-    settings.port = 0;
-    server_ = std::make_unique<HttpServer>(settings);
-    server_->get("/status", [](const ApiRequest&) { return ApiReply::json({{"state", "idle"}}); });
-    server_->post("/echo",
-                  [](const ApiRequest& request) { return ApiReply::json(request.json()); });
-    server_->get("/sessions/([^/]+)", [](const ApiRequest& request) {
-      return ApiReply::json({{"id", request.captures.at(0)}});
-    });
-    server_->del("/sessions/([^/]+)", [](const ApiRequest& request) {
-      return ApiReply::json({{"deleted", request.captures.at(0)}});
-    });
-    server_->get("/fails", [](const ApiRequest&) -> ApiReply {
-      throw std::runtime_error("the disk caught fire");
-    });
-    server_->get("/refuses", [](const ApiRequest&) -> ApiReply {
-      throw ApiError(409, "busy", "a capture is running");
-    });
-    server_->stream("/events", [this](const ApiRequest&) {
-      auto sent = std::make_shared<int>(0);
-      return StreamNext([this, sent](std::stop_token stop) -> std::optional<std::string> {
-        if (*sent == 2) {
-          return std::nullopt;
-        }
-        if (hold_streams_) {
-          while (!stop.stop_requested() && hold_streams_) {
-            std::this_thread::sleep_for(5ms);
-          }
-        }
-        return "data: " + std::to_string((*sent)++) + "\n\n";
-      });
-    });
-    server_->start();
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    bench_ = std::make_unique<api::testing::TestHttpServer>(settings);
+    server_ = &bench_->server();
+    client_ = &bench_->client();
   }
-  void TearDown() override {
-    hold_streams_ = false;
-    if (server_) {
-      server_->stop();
-    }
-  }
+  void hold_streams(bool held) { bench_->hold(held); }
 
-  std::unique_ptr<HttpServer> server_;
-  std::unique_ptr<httplib::Client> client_;
-  std::atomic<bool> hold_streams_{false};
+  std::unique_ptr<api::testing::TestHttpServer> bench_;
+  HttpServer* server_ = nullptr;
+  httplib::Client* client_ = nullptr;
 };
 
-nlohmann::json body_of(const httplib::Result& result) {
-  return nlohmann::json::parse(result->body);
-}
+using horizon::daemon::testing::body_of;
 
 TEST_F(HttpServerTest, ServesJsonRoutesWithCaptures) {
   start();
@@ -245,8 +182,8 @@ TEST_F(HttpServerTest, StreamsBeyondTheLimitAreRefusedAndStatusStillAnswers) {
   HttpSettings settings;
   settings.max_streams = 2;
   settings.worker_threads = 6;
-  hold_streams_ = true;
   start(settings);
+  hold_streams(true);
   std::vector<std::jthread> listeners;
   for (int i = 0; i < 2; ++i) {
     listeners.emplace_back([port = server_->port()] {
@@ -264,12 +201,12 @@ TEST_F(HttpServerTest, StreamsBeyondTheLimitAreRefusedAndStatusStillAnswers) {
     ASSERT_TRUE(status);
     EXPECT_EQ(status->status, 200);
   }
-  hold_streams_ = false;
+  hold_streams(false);
 }
 
 TEST_F(HttpServerTest, StopEndsOpenStreams) {
-  hold_streams_ = true;
   start();
+  hold_streams(true);
   std::jthread listener([port = server_->port()] {
     httplib::Client client("127.0.0.1", port);
     client.Get("/events");

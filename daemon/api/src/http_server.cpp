@@ -1,19 +1,26 @@
 #include "horizon/daemon/api/http_server.hpp"
 
-#include <httplib.h>
 #include <spdlog/spdlog.h>
-#include <sys/socket.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
-#include <regex>
-#include <set>
+#include <future>
+#include <sstream>
 #include <thread>
+
+#include "http_connection.hpp"
+#include "http_wire.hpp"
+#include "http_workers.hpp"
 
 namespace horizon::daemon::api {
 
 namespace {
+
+namespace net = boost::asio;
+namespace http = boost::beast::http;
+using tcp = net::ip::tcp;
+using boost::system::error_code;
 
 std::string lowercase(std::string text) {
   std::transform(text.begin(), text.end(), text.begin(),
@@ -21,53 +28,61 @@ std::string lowercase(std::string text) {
   return text;
 }
 
-// "bench-1.lab:8470" -> "bench-1.lab", "[::1]:8470" -> "[::1]".
-std::string host_without_port(const std::string& host) {
-  if (!host.empty() && host.front() == '[') {
-    const auto end = host.find(']');
-    return end == std::string::npos ? host : host.substr(0, end + 1);
+// When accept fails for want of file descriptors, try again after this
+// rather than spinning.
+constexpr std::chrono::milliseconds kAcceptRetry{100};
+
+// Refused newcomers whose refusal is still on its way, beyond the table's bound.
+constexpr int kMaxLingeringRefusals = 32;
+
+void check_settings(const HttpSettings& s) {
+  if (!is_loopback(s.listen_address) && s.token.empty()) {
+    throw std::invalid_argument("listening on " + s.listen_address +
+                                " (beyond loopback) needs a token (api.token_file)");
   }
-  return host.substr(0, host.find(':'));
+  if (s.worker_threads < 1 || s.priority_threads < 1 || s.max_queued_requests < 1) {
+    throw std::invalid_argument("the HTTP server needs at least one thread and queue slot a lane");
+  }
+  if (s.max_connections < 1 || s.max_connections_per_client < 1 || s.max_streams < 0) {
+    throw std::invalid_argument("the HTTP server needs room for at least one connection");
+  }
 }
 
-bool equal_in_constant_time(const std::string& a, const std::string& b) {
-  unsigned char difference = a.size() == b.size() ? 0 : 1;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    difference |= static_cast<unsigned char>(a[i] ^ (i < b.size() ? b[i] : 0));
+// The head of `raw` and, when it passes the rules, its body: what a
+// connection reads, from a string. A refusal when either is wrong or short.
+std::variant<wire::Refusal, wire::Target> parse_offline(std::string_view raw,
+                                                        wire::RequestParser& parser,
+                                                        const wire::Rules& rules) {
+  error_code error;
+  std::size_t used = parser.put(net::buffer(raw.data(), raw.size()), error);
+  if (error == http::error::need_more) {
+    return wire::Refusal{"request_timeout", "the request ended before its head did"};
   }
-  return difference == 0;
+  if (error) {
+    return wire::refusal_of_parse_error(error);
+  }
+  auto checked = rules.check_head(parser);
+  if (std::holds_alternative<wire::Refusal>(checked)) {
+    return checked;
+  }
+  parser.eager(true);
+  while (!parser.is_done()) {
+    const std::size_t got = parser.put(net::buffer(raw.data() + used, raw.size() - used), error);
+    used += got;
+    if (error && error != http::error::need_more) {
+      return wire::refusal_of_parse_error(error);
+    }
+    if (got == 0 && !parser.is_done()) {
+      return wire::Refusal{"request_timeout", "the request ended before its body did"};
+    }
+  }
+  return checked;
 }
 
-bool is_mutating(const std::string& method) {
-  return method == "POST" || method == "PUT" || method == "PATCH" || method == "DELETE";
-}
-
-void send_error(httplib::Response& res, int status, const std::string& code,
-                const std::string& message) {
-  res.status = status;
-  res.set_content(nlohmann::json{{"code", code}, {"message", message}}.dump(), "application/json");
-}
-
-ApiRequest to_api(const httplib::Request& req) {
-  ApiRequest out;
-  out.method = req.method;
-  out.path = req.path;
-  for (std::size_t i = 1; i < req.matches.size(); ++i) {
-    out.captures.push_back(req.matches[i].str());
-  }
-  for (const auto& [key, value] : req.params) {
-    out.query.emplace(key, value);
-  }
-  out.body = req.body;
-  if (req.has_header("Last-Event-ID")) {
-    out.last_event_id = req.get_header_value("Last-Event-ID");
-  }
-  return out;
-}
-
-void apply(const ApiReply& reply, httplib::Response& res) {
-  res.status = reply.status;
-  res.set_content(reply.body, reply.content_type);
+std::string wire_text(const wire::Response& response) {
+  std::ostringstream text;
+  text << response;
+  return text.str();
 }
 
 }  // namespace
@@ -93,7 +108,8 @@ std::optional<std::string> ApiRequest::query_value(const std::string& key) const
 }
 
 ApiReply ApiReply::json(const nlohmann::json& value, int status) {
-  return {status, "application/json", value.dump()};
+  return {status, "application/json",
+          value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)};
 }
 
 ApiReply ApiReply::bytes(std::string data, std::string content_type) {
@@ -105,252 +121,226 @@ bool is_loopback(const std::string& address) {
   return a == "localhost" || a == "::1" || a == "[::1]" || a.rfind("127.", 0) == 0;
 }
 
+// Members in the order they are built; the I/O context first, so every
+// socket and timer is gone before it.
 struct HttpServer::Impl {
-  explicit Impl(HttpSettings s) : settings(std::move(s)) {
-    hosts = {"localhost", "127.0.0.1", "[::1]"};
-    if (settings.listen_address != "0.0.0.0" && settings.listen_address != "::") {
-      hosts.insert(lowercase(settings.listen_address));
-    }
-    for (const std::string& name : settings.host_names) {
-      hosts.insert(lowercase(name));
-    }
+  explicit Impl(HttpSettings s)
+      : settings(std::move(s)),
+        rules(settings),
+        general(settings.worker_threads, static_cast<std::size_t>(settings.max_queued_requests)),
+        priority(settings.priority_threads, static_cast<std::size_t>(settings.max_queued_requests)),
+        streams(settings.max_streams),
+        table(settings.max_connections, settings.max_connections_per_client),
+        core{settings, rules, routes, io, general, priority, streams, table} {}
+
+  void accept() {
+    acceptor.async_accept([this](const error_code& error, tcp::socket socket) {
+      if (!acceptor.is_open()) {
+        return;  // stopping
+      }
+      if (error) {
+        spdlog::warn("http: accepting a connection failed ({}); retrying", error.message());
+        retry.expires_after(kAcceptRetry);
+        retry.async_wait([this](const error_code& waited) {
+          if (!waited) {
+            accept();
+          }
+        });
+        return;
+      }
+      admit(std::move(socket));
+      accept();
+    });
   }
 
-  // The rules every request passes before its route; true when refused.
-  bool refuse(const httplib::Request& req, httplib::Response& res) const {
-    const std::string host = lowercase(host_without_port(req.get_header_value("Host")));
-    if (hosts.count(host) == 0) {
-      send_error(res, 403, "foreign_host",
-                 "the Host header '" + req.get_header_value("Host") +
-                     "' is not one of this daemon's names (api.host_names in the rig config)");
-      return true;
+  void admit(tcp::socket socket) {
+    error_code error;
+    const tcp::endpoint peer = socket.remote_endpoint(error);
+    if (error) {
+      return;  // gone already
     }
-    if (req.has_header("Transfer-Encoding")) {
-      send_error(res, 411, "chunked_body_refused",
-                 "chunked request bodies are refused; send a Content-Length");
-      return true;
-    }
-    if (req.has_header("Content-Length")) {
-      const std::string length = req.get_header_value("Content-Length");
-      std::size_t bytes = 0;
-      try {
-        bytes = std::stoull(length);
-      } catch (const std::exception&) {
-        send_error(res, 400, "bad_content_length",
-                   "Content-Length '" + length + "' is not a number");
-        return true;
-      }
-      if (bytes > settings.max_body_bytes) {
-        send_error(res, 413, "body_too_large",
-                   "the request body is " + length + " bytes; at most " +
-                       std::to_string(settings.max_body_bytes) + " are accepted");
-        return true;
-      }
-    } else if (is_mutating(req.method) && req.method != "DELETE") {
-      // Without a length httplib would read until the client closes. A DELETE
-      // carries no body (curl -X DELETE sends no length): dispatch_delete.
-      send_error(res, 411, "length_required", "a " + req.method + " needs a Content-Length header");
-      return true;
-    }
-    if (is_mutating(req.method) && !settings.token.empty()) {
-      const std::string auth = req.get_header_value("Authorization");
-      const std::string prefix = "Bearer ";
-      if (auth.rfind(prefix, 0) != 0 ||
-          !equal_in_constant_time(auth.substr(prefix.size()), settings.token)) {
-        res.set_header("WWW-Authenticate", "Bearer");
-        send_error(res, 401, "unauthorized",
-                   "this route needs the daemon's bearer token (Authorization: Bearer ...)");
-        return true;
-      }
-    }
-    return false;
-  }
-
-  // A DELETE without Content-Length, routed here before httplib would wait
-  // for a body until the client closes.
-  void dispatch_delete(const httplib::Request& req, httplib::Response& res) const {
-    for (const auto& [pattern, handler] : deletes) {
-      std::smatch match;
-      if (!std::regex_match(req.path, match, pattern)) {
-        continue;
-      }
-      ApiRequest api = to_api(req);
-      api.captures.clear();
-      for (std::size_t i = 1; i < match.size(); ++i) {
-        api.captures.push_back(match[i].str());
-      }
-      respond(handler, api, res);
+    socket.set_option(tcp::no_delay(true), error);
+    if (table.make_room(peer.address())) {
+      auto connection = std::make_shared<wire::Connection>(core, std::move(socket), peer.address());
+      table.add(connection);
+      connection->start();
       return;
     }
-    send_error(res, 404, "no_such_route", "no route " + req.method + " " + req.path);
-  }
-
-  static void respond(const RouteHandler& handler, const ApiRequest& api, httplib::Response& res) {
-    try {
-      apply(handler(api), res);
-    } catch (const ApiError& error) {
-      send_error(res, error.status(), error.code(), error.what());
-    } catch (const std::exception& error) {
-      spdlog::error("{} {}: {}", api.method, api.path, error.what());
-      send_error(res, 500, "internal_error", error.what());
+    // Every connection is busy with a reply or a stream. The newcomer hears
+    // why, on a connection outside the table that lingers a moment so the
+    // refusal is not lost to a reset; beyond a few such, it is just closed.
+    if (core.lingering_refusals >= kMaxLingeringRefusals) {
+      socket.close(error);
+      return;
     }
+    std::make_shared<wire::Connection>(core, std::move(socket), peer.address())
+        ->refuse_at_once({"too_many_connections",
+                          "every connection this daemon allows is busy; try again in a moment"});
   }
 
-  httplib::Server::Handler route(RouteHandler handler) const {
-    return [handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {
-      respond(handler, to_api(req), res);
-    };
-  }
-
-  httplib::Server::Handler stream_route(StreamHandler handler) {
-    return
-        [this, handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {
-          if (streams.fetch_add(1) >= settings.max_streams) {
-            streams.fetch_sub(1);
-            send_error(res, 503, "too_many_streams",
-                       "at most " + std::to_string(settings.max_streams) +
-                           " event streams may be open at once; close one");
-            return;
-          }
-          std::shared_ptr<StreamNext> next;
-          try {
-            next = std::make_shared<StreamNext>(handler(to_api(req)));
-          } catch (const ApiError& error) {
-            streams.fetch_sub(1);
-            send_error(res, error.status(), error.code(), error.what());
-            return;
-          }
-          res.set_header("Cache-Control", "no-cache");
-          res.set_header("X-Accel-Buffering", "no");  // a reverse proxy must not buffer it
-          res.set_chunked_content_provider(
-              "text/event-stream",
-              [this, next](std::size_t /*offset*/, httplib::DataSink& sink) {
-                const std::optional<std::string> chunk =
-                    stopping.stop_requested() ? std::nullopt : (*next)(stopping.get_token());
-                if (!chunk) {
-                  sink.done();
-                  return true;
-                }
-                return sink.write(chunk->data(), chunk->size());
-              },
-              [this](bool /*success*/) { streams.fetch_sub(1); });
-        };
+  // Closes the acceptor and every connection, on the I/O thread.
+  void close_everything() {
+    error_code ignored;
+    acceptor.close(ignored);
+    retry.cancel();
+    table.close_all();
   }
 
   HttpSettings settings;
-  std::set<std::string> hosts;
-  std::vector<std::pair<std::regex, RouteHandler>> deletes;  // also given to httplib
-  httplib::Server server;
+  net::io_context io{1};
+  net::executor_work_guard<net::io_context::executor_type> work{io.get_executor()};
+  tcp::acceptor acceptor{io};
+  net::steady_timer retry{io};
+  wire::Rules rules;
+  wire::RouteTable routes;
+  wire::WorkerLane general;
+  wire::WorkerLane priority;
+  wire::StreamRunner streams;
+  wire::ConnectionTable table;
+  wire::ServerCore core;
   std::thread thread;
-  std::stop_source stopping;
-  std::atomic<int> streams{0};
-  std::atomic<bool> listen_returned{false};
+  std::atomic<bool> stopped{false};
   int bound_port = 0;
 };
 
-HttpServer::HttpServer(HttpSettings settings) : impl_(std::make_unique<Impl>(std::move(settings))) {
-  const HttpSettings& s = impl_->settings;
-  if (!is_loopback(s.listen_address) && s.token.empty()) {
-    throw std::invalid_argument("listening on " + s.listen_address +
-                                " (beyond loopback) needs a token (api.token_file)");
-  }
-  if (s.max_streams < 0 || s.max_streams + 4 > s.worker_threads) {
-    throw std::invalid_argument("the HTTP pool needs at least 4 workers beyond its " +
-                                std::to_string(s.max_streams) + " event streams");
-  }
-  httplib::Server& server = impl_->server;
-  const auto workers = static_cast<std::size_t>(s.worker_threads);
-  server.new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
-  server.set_read_timeout(s.read_timeout);
-  server.set_write_timeout(s.write_timeout);
-  server.set_keep_alive_timeout(5);
-  server.set_payload_max_length(s.max_body_bytes);
-  // httplib's default adds SO_REUSEPORT, which would let a second horizond bind
-  // the same port and take half the requests; a restart only needs SO_REUSEADDR.
-  server.set_socket_options([](socket_t sock) {
-    const int yes = 1;
-    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
-  server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    if (impl_->refuse(req, res)) {
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    if (req.method == "DELETE" && !req.has_header("Content-Length")) {
-      impl_->dispatch_delete(req, res);
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    return httplib::Server::HandlerResponse::Unhandled;
-  });
-  server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-    if (!res.body.empty()) {
-      return;  // a route's own JSON error
-    }
-    if (res.status == 404) {
-      send_error(res, 404, "no_such_route", "no route " + req.method + " " + req.path);
-    } else {
-      send_error(res, res.status, "http_" + std::to_string(res.status),
-                 "the request was refused (HTTP " + std::to_string(res.status) + ")");
-    }
-  });
+HttpServer::HttpServer(HttpSettings settings) {
+  check_settings(settings);
+  impl_ = std::make_unique<Impl>(std::move(settings));
 }
 
 HttpServer::~HttpServer() {
   stop();
 }
 
-void HttpServer::get(const std::string& pattern, RouteHandler handler) {
-  impl_->server.Get(pattern, impl_->route(std::move(handler)));
+void HttpServer::get(const std::string& pattern, RouteHandler handler, Lane lane) {
+  impl_->routes.add("GET", pattern, std::move(handler), lane);
 }
 
-void HttpServer::post(const std::string& pattern, RouteHandler handler) {
-  impl_->server.Post(pattern, impl_->route(std::move(handler)));
+void HttpServer::post(const std::string& pattern, RouteHandler handler, Lane lane) {
+  impl_->routes.add("POST", pattern, std::move(handler), lane);
 }
 
-void HttpServer::del(const std::string& pattern, RouteHandler handler) {
-  impl_->deletes.emplace_back(std::regex(pattern), handler);
-  impl_->server.Delete(pattern, impl_->route(std::move(handler)));
+void HttpServer::del(const std::string& pattern, RouteHandler handler, Lane lane) {
+  impl_->routes.add("DELETE", pattern, std::move(handler), lane);
 }
 
 void HttpServer::stream(const std::string& pattern, StreamHandler handler) {
-  impl_->server.Get(pattern, impl_->stream_route(std::move(handler)));
+  impl_->routes.add_stream(pattern, std::move(handler));
 }
 
 void HttpServer::start() {
-  const HttpSettings& s = impl_->settings;
-  httplib::Server& server = impl_->server;
+  Impl& impl = *impl_;
+  const HttpSettings& s = impl.settings;
   const std::string address = s.listen_address == "localhost" ? "127.0.0.1" : s.listen_address;
-  const int port = s.port == 0 ? server.bind_to_any_port(address)
-                               : (server.bind_to_port(address, s.port) ? s.port : -1);
-  if (port < 0) {
-    throw std::runtime_error("cannot listen on " + s.listen_address + ":" + std::to_string(s.port) +
-                             " (is another horizond running, or the address not this machine's?)");
+  const auto cannot_listen = [&](const std::string& why) {
+    return std::runtime_error("cannot listen on " + s.listen_address + ":" +
+                              std::to_string(s.port) + " (" + why + ")");
+  };
+  error_code error;
+  const net::ip::address ip = net::ip::make_address(address, error);
+  if (error) {
+    throw cannot_listen("not an IP address of this machine");
   }
-  impl_->bound_port = port;
-  impl_->thread = std::thread([&server, &done = impl_->listen_returned] {
-    server.listen_after_bind();
-    done = true;
+  const tcp::endpoint endpoint(ip, static_cast<unsigned short>(s.port));
+  impl.acceptor.open(endpoint.protocol(), error);
+  // SO_REUSEADDR lets a restart bind while old connections linger in
+  // TIME_WAIT; SO_REUSEPORT is never set, so a second horizond cannot share the port.
+  if (!error) {
+    impl.acceptor.set_option(tcp::acceptor::reuse_address(true), error);
+  }
+  if (!error) {
+    impl.acceptor.bind(endpoint, error);
+  }
+  if (!error) {
+    impl.acceptor.listen(net::socket_base::max_listen_connections, error);
+  }
+  if (error) {
+    error_code ignored;
+    impl.acceptor.close(ignored);
+    throw cannot_listen(error == net::error::address_in_use
+                            ? "is another horizond running?"
+                            : error.message() + "; is the address this machine's?");
+  }
+  impl.bound_port = impl.acceptor.local_endpoint().port();
+  impl.accept();
+  impl.thread = std::thread([&impl] {
+    for (;;) {
+      try {
+        impl.io.run();
+        return;
+      } catch (const std::exception& failure) {
+        // A handler threw (a bug): log it and keep serving; the connection it
+        // belonged to is dropped with it.
+        spdlog::error("http: {}", failure.what());
+      }
+    }
   });
-  // httplib's stop() does nothing until the accept loop runs, so a stop right
-  // after start would wait forever: return only once it runs.
-  while (!server.is_running() && !impl_->listen_returned) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  if (!server.is_running()) {
-    stop();
-    throw std::runtime_error("cannot serve on " + s.listen_address + ":" + std::to_string(port));
-  }
 }
 
 void HttpServer::stop() {
-  impl_->stopping.request_stop();
-  impl_->server.stop();
-  if (impl_->thread.joinable()) {
-    impl_->thread.join();
+  Impl& impl = *impl_;
+  if (impl.stopped.exchange(true)) {
+    return;
   }
+  if (impl.thread.joinable()) {
+    std::promise<void> closed;
+    net::post(impl.io, [&impl, &closed] {
+      impl.close_everything();
+      closed.set_value();
+    });
+    closed.get_future().wait();
+  } else {
+    impl.close_everything();
+  }
+  // The streams and handlers still running end with the I/O thread alive, so
+  // their last writes complete (with an error) instead of waiting forever.
+  impl.streams.stop();
+  impl.general.stop();
+  impl.priority.stop();
+  impl.work.reset();
+  impl.io.stop();
+  if (impl.thread.joinable()) {
+    impl.thread.join();
+  }
+  // What the lanes posted last runs now, against closed connections.
+  impl.io.restart();
+  impl.io.poll();
 }
 
 int HttpServer::port() const {
   return impl_->bound_port;
+}
+
+std::string HttpServer::exchange_offline(std::string_view raw) {
+  Impl& impl = *impl_;
+  wire::RequestParser parser;
+  impl.rules.limit(parser);
+  parser.eager(false);
+  auto parsed = parse_offline(raw, parser, impl.rules);
+  const unsigned version = parser.is_header_done() ? parser.get().version() : 11;
+  if (const auto* refused = std::get_if<wire::Refusal>(&parsed)) {
+    return wire_text(wire::refusal_response(*refused, version));
+  }
+  const wire::Target& target = std::get<wire::Target>(parsed);
+  auto found = impl.routes.find(target.method, target.path);
+  if (!found) {
+    return wire_text(wire::refusal_response(wire::no_route(target), version));
+  }
+  ApiRequest request = wire::api_request(target, parser.get(), std::move(found->captures),
+                                         std::move(parser.get().body()));
+  if (found->handler != nullptr) {
+    return wire_text(wire::reply_response(wire::run_handler(*found->handler, request), version,
+                                          parser.get().keep_alive()));
+  }
+  try {
+    const StreamNext next = (*found->stream)(request);
+    const std::optional<std::string> chunk = next(std::stop_token{});
+    return "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\n\r\n" + chunk.value_or("");
+  } catch (const ApiError& error) {
+    return wire_text(wire::reply_response(
+        ApiReply::json({{"code", error.code()}, {"message", error.what()}}, error.status()),
+        version, false));
+  }
 }
 
 }  // namespace horizon::daemon::api

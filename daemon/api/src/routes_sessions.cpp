@@ -90,9 +90,11 @@ void add_session_routes(HttpServer& server, const Context& context) {
                return ApiReply::json(session_detail(*context, id));
              }));
   server.post("/sessions/([^/]+)/continue",
-              guarded([context](const ApiRequest& request) { return answer(*context, request); }));
+              guarded([context](const ApiRequest& request) { return answer(*context, request); }),
+              Lane::priority);
   server.post("/sessions/([^/]+)/cancel",
-              guarded([context](const ApiRequest& request) { return cancel(*context, request); }));
+              guarded([context](const ApiRequest& request) { return cancel(*context, request); }),
+              Lane::priority);
   server.post("/sessions/([^/]+)/resume", guarded([context](const ApiRequest& request) {
                 const std::string& id = request.captures.at(0);
                 require_id(id, "session");

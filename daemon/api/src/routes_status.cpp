@@ -58,7 +58,8 @@ std::optional<std::uint64_t> prompt_id_of(const json& body) {
   return body["prompt_id"].get<std::uint64_t>();
 }
 
-ApiReply answer(const RouteContext& context, const ApiRequest& request) {
+// POST /continue: the pending prompt, whichever job asked it.
+ApiReply answer_pending_prompt(const RouteContext& context, const ApiRequest& request) {
   const std::optional<std::uint64_t> prompt_id = prompt_id_of(request.json());
   if (!context.sequencer.answer_prompt(prompt_id)) {
     throw ApiError(409, "no_prompt",
@@ -71,13 +72,18 @@ ApiReply answer(const RouteContext& context, const ApiRequest& request) {
 }  // namespace
 
 void add_status_routes(HttpServer& server, const Context& context) {
-  server.get("/status", guarded([context](const ApiRequest&) { return status(*context); }));
-  server.post("/continue",
-              guarded([context](const ApiRequest& request) { return answer(*context, request); }));
+  // The priority lane: these answer within 100 ms whatever the general lane is doing.
+  server.get("/status", guarded([context](const ApiRequest&) { return status(*context); }),
+             Lane::priority);
+  server.post("/continue", guarded([context](const ApiRequest& request) {
+                return answer_pending_prompt(*context, request);
+              }),
+              Lane::priority);
   // Idempotent: a cancel when nothing runs is harmless, so it is not an error.
   server.post("/cancel", guarded([context](const ApiRequest&) {
                 return ApiReply::json({{"cancelled", context->sequencer.cancel()}});
-              }));
+              }),
+              Lane::priority);
 }
 
 }  // namespace horizon::daemon::api::detail

@@ -17,6 +17,16 @@ if(HORIZON_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ThreadSanitizer (the tsan preset: the daemon's and the drivers' tests, which
+# are where the threads are). It cannot be combined with the one above.
+option(HORIZON_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+if(HORIZON_SANITIZE_THREAD)
+  if(HORIZON_SANITIZE)
+    message(FATAL_ERROR "HORIZON_SANITIZE and HORIZON_SANITIZE_THREAD exclude each other")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 # lld links the test executables, heavy with debug information, about three
 # times faster than GNU ld (docs/development.md); tools/dev installs it. The

@@ -59,6 +59,22 @@ target_include_directories(horizon_test_support PUBLIC support)
 target_link_libraries(horizon_test_support PUBLIC horizon_pipeline horizon_test_scratch
                                            PRIVATE horizon_warnings)
 
+# The drivers' and the daemon's suites are where the threads are (label
+# "threads"): the tsan build has these two and nothing after them.
+horizon_test_suite(horizon_drivers_tests drivers LABEL "unit;threads" horizon_drivers)
+# The daemon's logic below the HTTP layer (issue 7); the session store's tests
+# are tests/daemon/store_*.cpp.
+# horizon_tools: the sequencer's capture is compared with a synthetic session.
+horizon_test_suite(horizon_daemon_tests daemon LABEL "unit;threads" horizon_daemon_core horizon_daemon_api
+                   horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB
+                   horizon_test_hostile)
+# The sd_notify test runs the real horizond.
+add_dependencies(horizon_daemon_tests horizond)
+target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
+if(HORIZON_SANITIZE_THREAD)
+  return()
+endif()
+
 horizon_test_suite(horizon_common_tests common horizon_common)
 target_compile_definitions(horizon_common_tests PRIVATE HORIZON_EXPECTED_VERSION="${PROJECT_VERSION}")
 horizon_test_suite(horizon_config_tests config horizon_config)
@@ -68,16 +84,6 @@ if(TARGET horizon_sim)
   # The checkerboard test runs OpenCV's detector; the height-image test writes a PNG.
   target_link_libraries(horizon_sim_tests PRIVATE opencv_calib3d opencv_imgcodecs)
 endif()
-horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
-# The daemon's logic below the HTTP layer (issue 7); the session store's tests
-# are tests/daemon/store_*.cpp.
-# horizon_tools: the sequencer's capture is compared with a synthetic session.
-horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
-                   horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB
-                   horizon_test_hostile)
-# The sd_notify test runs the real horizond.
-add_dependencies(horizon_daemon_tests horizond)
-target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
 # The `horizon` client commands against a fake horizond on loopback (horizon/client/).
 horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
 # horizond as a process through its HTTP API on the sim bench (issue 7): the

@@ -24,7 +24,11 @@ if(HORIZON_SANITIZE_THREAD)
   if(HORIZON_SANITIZE)
     message(FATAL_ERROR "HORIZON_SANITIZE and HORIZON_SANITIZE_THREAD exclude each other")
   endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # -Wno-tsan: Boost.Asio's handler recycling issues std::atomic_thread_fence,
+  # which TSan does not model and GCC 12 warns about; TSan then sees the
+  # fenced accesses as plain ones, so a report inside asio's recycling
+  # allocator is suspect (none has shown up: docs/reliability.md).
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
   add_link_options(-fsanitize=thread)
 endif()
 

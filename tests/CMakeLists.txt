@@ -18,9 +18,11 @@ list(TRANSFORM HORIZON_TESTS_OUTSIDE_UNITY PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set_source_files_properties(${HORIZON_TESTS_OUTSIDE_UNITY} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # One test executable per part: every *.cpp in tests/<dir>/ goes into it.
-#   horizon_test_suite(NAME DIR [LABEL label] LIBS...)
+#   horizon_test_suite(NAME DIR [THREADED] [LABEL label] LIBS...)
+# The label is "unit" unless given; THREADED makes it "threads", the suites
+# the tsan build runs (one label: gtest_discover_tests splits a list).
 function(horizon_test_suite name dir)
-  cmake_parse_arguments(SUITE "" "LABEL" "" ${ARGN})
+  cmake_parse_arguments(SUITE "THREADED" "LABEL" "" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
     return()
@@ -39,6 +41,9 @@ function(horizon_test_suite name dir)
   set(labels unit)
   if(SUITE_LABEL)
     set(labels ${SUITE_LABEL})
+  endif()
+  if(SUITE_THREADED)
+    set(labels threads)
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 LABELS "${labels}")
@@ -61,11 +66,11 @@ target_link_libraries(horizon_test_support PUBLIC horizon_pipeline horizon_test_
 
 # The drivers' and the daemon's suites are where the threads are (label
 # "threads"): the tsan build has these two and nothing after them.
-horizon_test_suite(horizon_drivers_tests drivers LABEL "unit;threads" horizon_drivers)
+horizon_test_suite(horizon_drivers_tests drivers THREADED horizon_drivers)
 # The daemon's logic below the HTTP layer (issue 7); the session store's tests
 # are tests/daemon/store_*.cpp.
 # horizon_tools: the sequencer's capture is compared with a synthetic session.
-horizon_test_suite(horizon_daemon_tests daemon LABEL "unit;threads" horizon_daemon_core horizon_daemon_api
+horizon_test_suite(horizon_daemon_tests daemon THREADED horizon_daemon_core horizon_daemon_api
                    horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB
                    horizon_test_hostile)
 # The sd_notify test runs the real horizond.

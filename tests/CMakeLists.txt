@@ -77,6 +77,11 @@ horizon_test_suite(horizon_daemon_tests daemon THREADED horizon_daemon_core hori
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
 if(HORIZON_SANITIZE_THREAD)
+  # OpenCV's loops on the calling thread: TSan cannot see TBB's locks.
+  target_sources(horizon_drivers_tests PRIVATE support/opencv_serial.cpp)
+  target_sources(horizon_daemon_tests PRIVATE support/opencv_serial.cpp)
+  target_link_libraries(horizon_drivers_tests PRIVATE opencv_core)
+  target_link_libraries(horizon_daemon_tests PRIVATE opencv_core)
   return()
 endif()
 

@@ -57,8 +57,13 @@ TEST(OperatorPrompts, TheBenchButtonAnswersToo) {
     return prompts.ask("place_checkerboard", "place the checkerboard", 10s, {});
   });
   ASSERT_TRUE(await_prompt(prompts));
-  std::this_thread::sleep_for(20ms);  // the button's reader is waiting by now
-  button.press_continue();
+  // A press before the button's reader waits is lost, as with a real button:
+  // press again, as a technician would, until the prompt is answered.
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (outcome.wait_for(20ms) != std::future_status::ready &&
+         std::chrono::steady_clock::now() < deadline) {
+    button.press_continue();
+  }
   EXPECT_EQ(outcome.get(), PromptOutcome::Continue);
 }
 

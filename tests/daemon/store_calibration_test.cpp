@@ -17,6 +17,7 @@ using nlohmann::json;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 
 class StoreCalibration : public ::testing::Test {
  protected:
@@ -134,9 +135,14 @@ TEST_F(StoreCalibration, AnEntryPointingOutsideItsFolderMakesTheSetUnreadable) {
   document["images"]["white"]["N"] = {{"file", "../../etc/passwd"},
                                       {"sha256", std::string(64, 'a')}};
   write_json(dir_.path() / "calibrations" / id / "calibration.json", document);
-  EXPECT_THAT(error_message([&] { store_->calibration(id); }),
-              HasSubstr("\"file\" must be \"white/N.png\""));
-  EXPECT_THAT(store_->calibrations(), IsEmpty());
+  // Listed, with the reason, rather than hidden (issue 14, defect 8).
+  const CalibrationInfo info = store_->calibration(id);
+  EXPECT_EQ(info.state, kUnreadable);
+  EXPECT_THAT(info.problem, HasSubstr("calibrations/" + id + "/calibration.json cannot be read"));
+  EXPECT_THAT(info.problem, HasSubstr("\"file\" must be \"white/N.png\""));
+  EXPECT_THAT(info.problem, Not(HasSubstr(dir_.path().string())));
+  ASSERT_EQ(store_->calibrations().size(), 1u);
+  EXPECT_EQ(store_->calibrations()[0].state, kUnreadable);
   store_.reset();
   store_ = SessionStore::open(dir_.path(), fakes_.options());
   ASSERT_EQ(store_->recovery().unreadable.size(), 1u);

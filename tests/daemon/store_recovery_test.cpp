@@ -20,6 +20,7 @@ using nlohmann::json;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 using ::testing::SizeIs;
 
 // A state directory as a crash leaves it: a complete session, an interrupted
@@ -139,11 +140,19 @@ TEST_F(StoreRecovery, AnUnreadableManifestIsReportedAndLeftAsItIs) {
   ASSERT_THAT(store_->recovery().unreadable, SizeIs(1));
   EXPECT_THAT(store_->recovery().unreadable[0], HasSubstr("sessions/" + cancelled_ + ": "));
   EXPECT_EQ(file_hashes(folder(cancelled_)), before);
+  // Listed last (it has no creation time to sort by) with the reason, not
+  // hidden (issue 14, defect 8).
   std::vector<std::string> listed;
   for (const auto& session : store_->sessions())
-    listed.push_back(session.id);
-  EXPECT_THAT(listed, ElementsAre(capturing_, complete_));
+    listed.push_back(session.id + " " + session.state);
+  EXPECT_THAT(listed, ElementsAre(capturing_ + " interrupted", complete_ + " complete",
+                                  cancelled_ + " unreadable"));
+  const SessionInfo unreadable = store_->session(cancelled_);
+  EXPECT_THAT(unreadable.problem,
+              HasSubstr("sessions/" + cancelled_ + "/session.json cannot be read"));
+  EXPECT_THAT(unreadable.problem, Not(HasSubstr(dir_.path().string())));
   EXPECT_EQ(store_->session(complete_).state, "complete");
+  EXPECT_EQ(file_hashes(folder(cancelled_)), before);
 }
 
 TEST_F(StoreRecovery, AManifestWhoseIdIsNotItsFoldersNameIsUnreadable) {
@@ -153,7 +162,9 @@ TEST_F(StoreRecovery, AManifestWhoseIdIsNotItsFoldersNameIsUnreadable) {
   EXPECT_THAT(
       store_->recovery().unreadable[0],
       HasSubstr("says its id is \"" + cancelled_ + "\", but its folder is named \"renamed\""));
-  EXPECT_EQ(store_->sessions().size(), 2u);
+  ASSERT_EQ(store_->sessions().size(), 3u);
+  EXPECT_EQ(store_->session("renamed").state, kUnreadable);
+  EXPECT_THAT(store_->session("renamed").problem, HasSubstr("rename one to match the other"));
 }
 
 TEST_F(StoreRecovery, ACalibrationBeingCapturedIsInterruptedWithItsImagesAdopted) {

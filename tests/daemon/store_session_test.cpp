@@ -23,6 +23,7 @@ using ::testing::ElementsAre;
 using ::testing::ElementsAreArray;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 
 StoreErrorCode code_of(const std::function<void()>& action) {
   try {
@@ -112,7 +113,27 @@ TEST_F(StoreSession, ADamagedCalibrationImageIsRefusedNotLinked) {
   const fs::path white = calibration_.folder / "white/E.png";
   fs::remove(white);
   write_text(white, "not the image");
-  EXPECT_THAT(error_message([&] { create(); }), HasSubstr("the calibration set is damaged"));
+  EXPECT_EQ(store_->calibration(calibration_.id).state, kDamaged);
+  EXPECT_THAT(error_message([&] { create(); }), HasSubstr("is damaged (white/E.png is 13 bytes, "));
+  EXPECT_TRUE(fs::is_empty(dir_.path() / "sessions"));
+}
+
+TEST_F(StoreSession, AnImageChangedAtItsOwnSizeIsFoundWhenLinked) {
+  // The listing only compares sizes; the link reads the bytes and their sha256.
+  const fs::path white = calibration_.folder / "white/E.png";
+  std::string bytes = read_text(white);
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x40);
+  fs::remove(white);
+  write_text(white, bytes);
+  EXPECT_EQ(store_->calibration(calibration_.id).state, kComplete);
+  try {
+    create();
+    ADD_FAILURE() << "a session was linked to a changed image";
+  } catch (const StoreError& error) {
+    EXPECT_EQ(error.code(), StoreErrorCode::Damaged);
+    EXPECT_THAT(error.what(), HasSubstr("the calibration set is damaged"));
+    EXPECT_THAT(error.what(), Not(HasSubstr(dir_.path().string())));
+  }
   EXPECT_TRUE(fs::is_empty(dir_.path() / "sessions"));
 }
 

@@ -55,8 +55,9 @@ TEST_F(StoreSpaceCheck, RefusesASessionThatWouldNotFitWithTheNumbers) {
   } catch (const StoreError& error) {
     EXPECT_EQ(error.code(), StoreErrorCode::DiskFull);
     EXPECT_EQ(std::string(error.what()),
-              "a session needs " + megabytes_text(needed) + ", 12 MB free on " +
-                  dir_.path().string() + "; free some space (delete old sessions) and try again");
+              "a session needs " + megabytes_text(needed) +
+                  ", 12 MB free on the state directory's disk; free some space (delete old "
+                  "sessions) and try again");
   }
   EXPECT_EQ(fakes_.space->asked(), dir_.path());
   EXPECT_THAT(store_->sessions(), IsEmpty());

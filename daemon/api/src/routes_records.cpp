@@ -22,6 +22,10 @@ json image_refs_json(const std::map<std::string, pipeline::ImageRef>& refs) {
   return out;
 }
 
+json text_or_null(const std::string& text) {
+  return text.empty() ? json(nullptr) : json(text);
+}
+
 }  // namespace
 
 json failure_json(const std::optional<Failure>& failure) {
@@ -40,19 +44,38 @@ json missing_json(const MissingImages& missing) {
 }
 
 json session_json(const SessionInfo& info) {
+  if (info.state == kUnreadable) {
+    // Only what the folder's name says: nothing of session.json can be trusted.
+    return {{"id", info.id},
+            {"created", nullptr},
+            {"state", info.state},
+            {"problem", info.problem},
+            {"recorded_state", nullptr},
+            {"failure", nullptr},
+            {"calibration_id", nullptr},
+            {"missing", nullptr}};
+  }
   return {{"id", info.id},
           {"created", info.created},
           {"state", info.state},
+          {"problem", text_or_null(info.problem)},
+          {"recorded_state", text_or_null(info.recorded_state)},
           {"failure", failure_json(info.failure)},
           {"calibration_id", info.calibration_id},
           {"missing", missing_json(info.missing)}};
 }
 
 json calibration_json(const CalibrationInfo& info, const config::RigConfig& rig) {
+  if (info.state == kUnreadable) {
+    return {{"id", info.id},           {"created", nullptr}, {"state", info.state},
+            {"problem", info.problem}, {"failure", nullptr}, {"current", info.current}};
+  }
   const std::chrono::seconds age = info.age(std::chrono::system_clock::now());
   json out = {{"id", info.id},
               {"created", info.created},
               {"state", info.state},
+              {"problem", text_or_null(info.problem)},
+              {"recorded_state", text_or_null(info.recorded_state)},
               {"failure", failure_json(info.failure)},
               {"current", info.current},
               {"frame_size", {info.frame_size.width, info.frame_size.height}},
@@ -76,6 +99,15 @@ json current_calibration_json(const SessionStore& store, const config::RigConfig
   if (!current) {
     return nullptr;
   }
+  if (current->state == kUnreadable || current->state == kDamaged) {
+    // Not "no calibration yet": the set is there, and says what is wrong with it.
+    return {{"id", current->id},
+            {"state", current->state},
+            {"age_s", nullptr},
+            {"problem", current->problem},
+            {"warning", "calibration " + current->id + " is " + current->state + ": " +
+                            current->problem + "; run a new calibration (horizon calibrate)"}};
+  }
   const std::chrono::seconds age = current->age(std::chrono::system_clock::now());
   json warning = nullptr;
   if (age > warn_age(rig)) {
@@ -84,7 +116,11 @@ json current_calibration_json(const SessionStore& store, const config::RigConfig
               std::to_string(static_cast<long long>(rig.capture.calibration_warn_age_h)) +
               " h): run a new calibration";
   }
-  return {{"id", current->id}, {"age_s", age.count()}, {"warning", warning}};
+  return {{"id", current->id},
+          {"state", current->state},
+          {"age_s", age.count()},
+          {"problem", nullptr},
+          {"warning", warning}};
 }
 
 }  // namespace horizon::daemon::api::detail

@@ -1,5 +1,7 @@
 #include "horizon/daemon/lamp_capture.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <cstdio>
@@ -159,17 +161,26 @@ CapturedImage LampCapture::under_lamp(const config::Lamp& lamp, const CapturedIm
       ledger_->record(lamp.name, on, Clock::now());
     }
   };
+  // On the way out with a fault, a ledger that cannot be written (a full
+  // disk) must not hide the fault: the fault is the cause the operator needs.
+  const auto record_on_time_quietly = [&]() noexcept {
+    try {
+      record_on_time();
+    } catch (const std::exception& error) {
+      spdlog::warn("lamp capture: {}", error.what());
+    }
+  };
   CapturedImage image;
   try {
     image = grab(what, on + settings_.settle, stop);
   } catch (...) {
-    record_on_time();
+    record_on_time_quietly();
     throw;
   }
   try {
     guard_.switch_off(lamp.relay_channel);
   } catch (const HardwareFault& fault) {
-    record_on_time();
+    record_on_time_quietly();
     throw_switch_fault("lamp " + lamp.name + " off", fault);
   }
   record_on_time();

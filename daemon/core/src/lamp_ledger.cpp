@@ -7,8 +7,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "horizon/pipeline/io/atomic_file.hpp"
-
 namespace horizon::daemon {
 
 namespace {
@@ -22,8 +20,10 @@ bool past_life(double on_seconds, const LampLedgerParams& params) {
 }  // namespace
 
 LampLedger::LampLedger(std::filesystem::path file, std::vector<std::string> lamp_names,
-                       LampLedgerParams params)
-    : file_(std::move(file)), params_(params) {
+                       LampLedgerParams params, std::shared_ptr<const FileWriter> writer)
+    : file_(std::move(file)),
+      params_(params),
+      disk_(std::move(writer), system_free_space(), file_.parent_path()) {
   for (std::string& name : lamp_names) {
     lamps_[std::move(name)];
   }
@@ -74,7 +74,7 @@ void LampLedger::save() const {
     lamps[name] = {{"on_seconds", lamp.usage.on_seconds}, {"switch_ons", lamp.usage.switch_ons}};
   }
   const nlohmann::json json = {{"format", kFormat}, {"lamps", lamps}};
-  pipeline::write_file_atomically(file_, json.dump(2) + "\n");
+  disk_.write(file_, json.dump(2) + "\n", "the lamp ledger " + file_.filename().string());
 }
 
 void LampLedger::record(const std::string& name, Clock::time_point on, Clock::time_point off) {

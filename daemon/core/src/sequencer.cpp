@@ -132,6 +132,12 @@ std::string Sequencer::start_capture(const std::string& name) {
                              "there is no calibration yet: run a calibration (horizon calibrate) "
                              "before the first capture");
     }
+    if (calibration->state == kUnreadable || calibration->state == kDamaged) {
+      throw SequencerRefusal("calibration_" + calibration->state,
+                             "calibration " + calibration->id + " is " + calibration->state + ": " +
+                                 calibration->problem +
+                                 "; run a new calibration (horizon calibrate)");
+    }
     if (calibration->state != kComplete) {
       throw SequencerRefusal("calibration_incomplete", "calibration " + calibration->id + " is " +
                                                            calibration->state +
@@ -143,19 +149,45 @@ std::string Sequencer::start_capture(const std::string& name) {
     request.capture_dark = true;
     request.frame_size = calibration->frame_size;
     request.calibration_id = calibration->id;
-    return impl_->parts.store.create_session(request).id;
+    try {
+      return impl_->parts.store.create_session(request).id;
+    } catch (const StoreError& error) {
+      // Linking the set's images found one changed since the listing looked.
+      if (error.code() == StoreErrorCode::Damaged) {
+        throw SequencerRefusal("calibration_damaged", error.what());
+      }
+      throw;
+    }
   });
 }
 
 std::string Sequencer::resume(const std::string& session_id) {
   return start_job(*impl_, JobKind::Resume, [&] {
     const SessionInfo before = impl_->parts.store.session(session_id);
+    if (before.state == kUnreadable) {
+      throw SequencerRefusal("session_unreadable",
+                             "session " + session_id + " cannot be resumed: " + before.problem +
+                                 "; repair its session.json from a backup, or delete the session");
+    }
+    if (before.state == kDamaged) {
+      throw SequencerRefusal("session_damaged",
+                             "session " + session_id + " cannot be resumed: " + before.problem +
+                                 "; restore the files from a backup, or delete the session and "
+                                 "capture it again");
+    }
     if (before.state != kInterrupted && before.state != kFailed) {
       throw SequencerRefusal("not_resumable", "session " + session_id + " is " + before.state +
                                                   "; only an interrupted or failed session can "
                                                   "be resumed");
     }
-    impl_->parts.store.resume_session(session_id);
+    try {
+      impl_->parts.store.resume_session(session_id);
+    } catch (const StoreError& error) {
+      if (error.code() == StoreErrorCode::Damaged) {
+        throw SequencerRefusal("session_damaged", error.what());
+      }
+      throw;
+    }
     return session_id;
   });
 }

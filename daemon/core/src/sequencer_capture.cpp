@@ -58,7 +58,8 @@ CapturedImage stored_dark(JobContext& job) {
   CapturedImage dark;
   dark.image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
   if (dark.image.empty()) {
-    throw StoreError(StoreErrorCode::Unreadable, "cannot read the dark frame " + file.string());
+    throw StoreError(StoreErrorCode::Damaged, "cannot read the dark frame " + manifest.dark->file +
+                                                  " of session " + job.id());
   }
   dark.mean = cv::mean(dark.image)[0] / (dark.image.depth() == CV_8U ? 255.0 : 65535.0);
   return dark;

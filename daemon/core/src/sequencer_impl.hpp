@@ -47,14 +47,16 @@ struct QueuedJob {
   std::stop_token stop;
 };
 
-// What a job reports as it goes: the moving part of SequencerStatus.
+// What a job reports as it goes: the moving part of SequencerStatus. The
+// count of images done is not in it: only the store's writer moves it, once
+// an image is durable (SequencerCore::image_stored), so no status or event
+// ever counts an image a crash could still lose.
 struct JobProgress {
   std::string state;  // "waiting_for_operator", "capturing", "processing"
   std::string step;
   std::string lamp;
-  int images_done = 0;
-  int images_total = 0;
-  double fraction = 0.0;
+  // While processing: how far the pipeline is, 0..1 (the images are done).
+  std::optional<double> pipeline_fraction;
 };
 
 // The decoded images of the current calibration, kept by the worker so a
@@ -89,6 +91,11 @@ class SequencerCore {
   // Calls the heartbeat when it is due (at most every heartbeat_interval / 4).
   void beat();
   void report(const JobProgress& progress);
+  // A job's plan: `total` images, taking `share` of its fraction (the
+  // pipeline the rest); none of them done yet.
+  void plan_images(int total, double share);
+  // One more image is durable in the store (called on the writer's thread).
+  void image_stored();
   void warn(const std::string& message);
 
   SequencerParts parts;
@@ -103,13 +110,16 @@ class SequencerCore {
   void end(const QueuedJob& job, const std::string& state, const std::optional<Failure>& failure,
            const std::string& lamp);
   void publish_state(const SequencerStatus& status);
+  void publish_progress(const SequencerStatus& status);
   std::chrono::milliseconds idle_wake() const;
 
   mutable std::mutex mutex_;
   mutable std::condition_variable_any changed_;
+  // Guarded by mutex_, as everything below but the worker.
   SequencerStatus status_;
-  bool claimed_ = false;  // from reserve() until the job has ended
-  bool ending_ = false;   // the job published job_done and is freeing the slot
+  double image_share_ = 1.0;  // of the job's fraction that its images take
+  bool claimed_ = false;      // from reserve() until the job has ended
+  bool ending_ = false;       // the job published job_done and is freeing the slot
   std::optional<QueuedJob> queued_;
   std::stop_source job_stop_;
   std::chrono::steady_clock::time_point last_beat_{};

@@ -42,10 +42,6 @@ void JobContext::report(const std::string& state, const std::string& step) {
   progress.state = state;
   progress.step = step;
   progress.lamp = lamp_;
-  progress.images_done = images_done_;
-  progress.images_total = images_total_;
-  progress.fraction =
-      images_total_ > 0 ? image_share_ * images_done_ / static_cast<double>(images_total_) : 0.0;
   impl_.report(progress);
 }
 
@@ -73,9 +69,9 @@ void JobContext::prompt(const std::string& kind, const std::string& message) {
 }
 
 void JobContext::plan_images(int total, double share_of_job) {
-  images_done_ = 0;
+  images_taken_ = 0;
   images_total_ = total;
-  image_share_ = share_of_job;
+  impl_.plan_images(total, share_of_job);
 }
 
 CapturedImage JobContext::dark(const std::string& step) {
@@ -94,17 +90,20 @@ CapturedImage JobContext::under_lamp(const std::string& lamp, const CapturedImag
 
 void JobContext::store_image(const ImageSlot& slot, const CapturedImage& image) {
   SessionStore& store = impl_.parts.store;
+  SequencerCore& core = impl_;
   const bool calibration = kind_ == JobKind::Calibration;
-  writer_.submit(
-      [&store, calibration, id = id_, slot, pixels = image.image, details = image_details(image)] {
-        if (calibration) {
-          store.write_calibration_image(id, slot, pixels, details);
-        } else {
-          store.write_session_image(id, slot, pixels, details);
-        }
-      });
-  ++images_done_;
-  report("capturing", images_done_ < images_total_ ? "image taken" : "every image taken");
+  writer_.submit([&store, &core, calibration, id = id_, slot, pixels = image.image,
+                  details = image_details(image)] {
+    if (calibration) {
+      store.write_calibration_image(id, slot, pixels, details);
+    } else {
+      store.write_session_image(id, slot, pixels, details);
+    }
+    // Only now: the image, its manifest entry and their folders are fsynced.
+    core.image_stored();
+  });
+  ++images_taken_;
+  report("capturing", images_taken_ < images_total_ ? "image taken" : "every image taken");
   lamp_.clear();
 }
 
@@ -113,9 +112,7 @@ void JobContext::pipeline_progress(const std::string& stage, double fraction) {
   JobProgress progress;
   progress.state = "processing";
   progress.step = "pipeline: " + stage;
-  progress.images_done = images_done_;
-  progress.images_total = images_total_;
-  progress.fraction = image_share_ + (1.0 - image_share_) * std::clamp(fraction, 0.0, 1.0);
+  progress.pipeline_fraction = std::clamp(fraction, 0.0, 1.0);
   impl_.report(progress);
 }
 

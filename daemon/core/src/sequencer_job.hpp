@@ -31,14 +31,16 @@ class JobContext {
   // JobFailure "prompt_timed_out" or "cancelled".
   void prompt(const std::string& kind, const std::string& message);
   // The counts of progress events: images_done of images_total, and the part
-  // of the job's fraction the images take (the rest is the pipeline's).
+  // of the job's fraction the images take (the rest is the pipeline's). An
+  // image counts as done once the store has it durably, not when it is taken.
   void plan_images(int total, double share_of_job);
   CapturedImage dark(const std::string& step);
   // Waits for the lamp's duty-cycle budget first (cancellable, reported).
   CapturedImage under_lamp(const std::string& lamp, const CapturedImage& dark,
                            const std::string& step);
   // Hands the image to the store (on the writer's thread, see ImageWriter)
-  // with its details, and counts it done. Rethrows an earlier write's failure.
+  // with its details; it counts as done when the write returns. Rethrows an
+  // earlier write's failure.
   void store_image(const ImageSlot& slot, const CapturedImage& image);
   // Waits for every image handed to the store; rethrows a write's failure.
   void drain_writes() { writer_.drain(); }
@@ -59,9 +61,8 @@ class JobContext {
   std::string id_;
   std::stop_token stop_;
   LampCapture capture_;
-  int images_done_ = 0;
+  int images_taken_ = 0;  // handed to the writer; the core counts those stored
   int images_total_ = 0;
-  double image_share_ = 1.0;
   std::string lamp_;
   ImageWriter writer_;  // last: it finishes its writes before the rest goes
 };

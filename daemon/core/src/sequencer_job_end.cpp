@@ -49,6 +49,18 @@ JobEnding run_catching(Job&& job) {
   return ending;
 }
 
+// What the technician does about a full disk, after what could not be written.
+void add_disk_full_advice(Failure& failure, const QueuedJob& job) {
+  if (failure.code != "disk_full") {
+    return;
+  }
+  failure.message += "; free some space (delete old sessions), then ";
+  failure.message += job.kind == JobKind::Calibration
+                         ? std::string("calibrate again")
+                         : "resume the session: horizon resume " + job.id +
+                               " (it captures only the images still missing)";
+}
+
 }  // namespace
 
 void SequencerCore::run_job(const QueuedJob& job) {
@@ -83,6 +95,7 @@ void SequencerCore::run_job(const QueuedJob& job) {
   }
   std::string state = kComplete;
   if (ending.failure) {
+    add_disk_full_advice(*ending.failure, job);
     const bool interrupt = ending.failure->code == "cancelled" && job.kind != JobKind::Calibration;
     state = interrupt ? kInterrupted : kFailed;
     try {
@@ -94,6 +107,9 @@ void SequencerCore::run_job(const QueuedJob& job) {
         parts.store.fail_session(job.id, *ending.failure);
       }
     } catch (const std::exception& error) {
+      // The store keeps a record it could not write (a full disk) in memory,
+      // reports it as it is and writes it once there is room: the session is
+      // not left `capturing`.
       spdlog::error("sequencer: could not record the end of {} {}: {}", job_kind_name(job.kind),
                     job.id, error.what());
     }

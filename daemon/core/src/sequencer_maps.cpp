@@ -2,16 +2,12 @@
 // relit preview staged beside the session's maps/ and renamed into place (a
 // reader never sees a half-written maps folder), then the session complete.
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <fstream>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
 #include "horizon/daemon/store/store_error.hpp"
-#include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 #include "horizon/pipeline/relight.hpp"
 #include "sequencer_job.hpp"
@@ -27,19 +23,21 @@ constexpr const char* kPreviewFile = "preview.png";
 // An image the store recorded, read back and checked against its sha256.
 cv::Mat read_stored(const fs::path& folder, const pipeline::ImageRef& ref) {
   const fs::path file = folder / ref.file;
+  // Named as in session.json: messages never carry the state directory's path.
+  const std::string name = ref.file + " of session " + folder.filename().string();
   std::ifstream in(file, std::ios::binary);
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
                                          std::istreambuf_iterator<char>());
   if (!in.good() && !in.eof()) {
-    throw StoreError(StoreErrorCode::Unreadable, "cannot read " + file.string());
+    throw StoreError(StoreErrorCode::Damaged, "cannot read " + name);
   }
   if (pipeline::sha256_hex(bytes) != ref.sha256) {
-    throw StoreError(StoreErrorCode::Unreadable,
-                     file.string() + " no longer matches its sha256 in session.json");
+    throw StoreError(StoreErrorCode::Damaged,
+                     name + " no longer matches its sha256 in session.json");
   }
   cv::Mat image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   if (image.empty()) {
-    throw StoreError(StoreErrorCode::Unreadable, file.string() + " is not a readable image");
+    throw StoreError(StoreErrorCode::Damaged, name + " is not a readable image");
   }
   return image;
 }
@@ -94,21 +92,8 @@ pipeline::Session session_of(JobContext& job, CapturedSet captured) {
   return session;
 }
 
-void fsync_folder(const fs::path& folder) {
-  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) {
-    throw std::system_error(errno, std::generic_category(), "cannot open " + folder.string());
-  }
-  const int result = ::fsync(fd);
-  const int error = errno;
-  ::close(fd);
-  if (result != 0) {
-    throw std::system_error(error, std::generic_category(), "cannot fsync " + folder.string());
-  }
-}
-
-void write_preview(const fs::path& folder, const pipeline::Maps& maps,
-                   const PreviewLight& preview) {
+void write_preview(const fs::path& folder, const pipeline::Maps& maps, const PreviewLight& preview,
+                   const DurableWriter& disk, const std::string& session_id) {
   pipeline::RelightLight light;
   light.kind = pipeline::RelightLight::Kind::directional;
   light.azimuth_deg = preview.azimuth_deg;
@@ -118,28 +103,18 @@ void write_preview(const fs::path& folder, const pipeline::Maps& maps,
   if (!cv::imencode(".png", pipeline::relit_to_16bit(relit.radiance), bytes)) {
     throw std::runtime_error("could not encode the relit preview as PNG");
   }
-  pipeline::write_file_atomically(folder / kPreviewFile, bytes);
+  disk.write(folder / kPreviewFile, bytes,
+             std::string("maps/") + kPreviewFile + " of session " + session_id);
 }
 
-// Writes maps and preview into a hidden folder beside `folder`, then swaps it
-// in; maps of an earlier run (a resume that re-processes) are replaced whole.
-void write_maps_folder(const fs::path& folder, const pipeline::Maps& maps,
-                       const PreviewLight& preview) {
-  const fs::path parent = folder.parent_path();
-  const fs::path staging = parent / ".maps-staging";
-  const fs::path replaced = parent / ".maps-replaced";
-  fs::remove_all(staging);
-  fs::remove_all(replaced);
-  fs::create_directories(staging);
-  pipeline::write_maps(staging, maps);
-  write_preview(staging, maps, preview);
-  fsync_folder(staging);
-  if (fs::exists(folder)) {
-    fs::rename(folder, replaced);
-  }
-  fs::rename(staging, folder);
-  fsync_folder(parent);
-  fs::remove_all(replaced);
+// The maps and the preview, staged by the store and swapped in whole: maps of
+// an earlier run (a resume that re-processes) are replaced, and a failure
+// (a full disk) leaves neither a half-written maps folder nor the staging one.
+void write_maps_folder(JobContext& job, const pipeline::Maps& maps) {
+  job.store().replace_maps(job.id(), [&](const fs::path& staging, const DurableWriter& disk) {
+    pipeline::write_maps(staging, maps);
+    write_preview(staging, maps, job.settings().preview, disk, job.id());
+  });
 }
 
 }  // namespace
@@ -170,13 +145,9 @@ void process_session(JobContext& job, CapturedSet captured) {
   job.throw_if_cancelled();
   job.pipeline_progress("writing the maps", 1.0);
   try {
-    write_maps_folder(job.store().maps_folder(job.id()), maps, job.settings().preview);
+    write_maps_folder(job, maps);
   } catch (const pipeline::FormatError& error) {
     throw JobFailure("pipeline_failed",
-                     "the maps of session " + job.id() + " could not be written: " + error.what());
-  } catch (const std::system_error& error) {
-    const bool full = error.code() == std::errc::no_space_on_device;
-    throw StoreError(full ? StoreErrorCode::DiskFull : StoreErrorCode::Io,
                      "the maps of session " + job.id() + " could not be written: " + error.what());
   } catch (const std::invalid_argument& error) {
     throw JobFailure("pipeline_failed",
@@ -186,7 +157,9 @@ void process_session(JobContext& job, CapturedSet captured) {
   // Completing rewrote session.json (its state); maps.json names the final
   // file, as `horizon process` on the finished folder would.
   maps.session_sha256 = pipeline::sha256_file(session.folder / pipeline::kSessionManifestFile);
-  pipeline::write_maps_manifest(job.store().maps_folder(job.id()), maps);
+  job.store().disk().run("maps/maps.json of session " + job.id(), 0, [&] {
+    pipeline::write_maps_manifest(job.store().maps_folder(job.id()), maps);
+  });
 }
 
 }  // namespace horizon::daemon

@@ -150,6 +150,16 @@ void SequencerCore::publish_state(const SequencerStatus& status) {
                                  {"id", status.job_id}});
 }
 
+namespace {
+
+double image_fraction(const SequencerStatus& status, double share) {
+  return status.images_total > 0
+             ? share * status.images_done / static_cast<double>(status.images_total)
+             : 0.0;
+}
+
+}  // namespace
+
 void SequencerCore::report(const JobProgress& progress) {
   SequencerStatus now;
   bool state_changed = false;
@@ -160,23 +170,45 @@ void SequencerCore::report(const JobProgress& progress) {
     status_.state = state;
     status_.step = progress.step;
     status_.lamp = progress.lamp;
-    status_.images_done = progress.images_done;
-    status_.images_total = progress.images_total;
-    status_.fraction = progress.fraction;
+    status_.fraction = progress.pipeline_fraction
+                           ? image_share_ + (1.0 - image_share_) * *progress.pipeline_fraction
+                           : image_fraction(status_, image_share_);
     now = status_;
   }
   if (state_changed) {
     publish_state(now);
   }
-  parts.events.publish("progress", {{"job", now.job ? nlohmann::json(job_kind_name(*now.job))
-                                                    : nlohmann::json(nullptr)},
-                                    {"id", now.job_id},
-                                    {"step", now.step},
-                                    {"lamp", now.lamp},
-                                    {"images_done", now.images_done},
-                                    {"images_total", now.images_total},
-                                    {"fraction", now.fraction}});
+  publish_progress(now);
   beat();
+}
+
+void SequencerCore::plan_images(int total, double share) {
+  const std::lock_guard lock(mutex_);
+  status_.images_done = 0;
+  status_.images_total = total;
+  image_share_ = share;
+}
+
+void SequencerCore::image_stored() {
+  SequencerStatus now;
+  {
+    const std::lock_guard lock(mutex_);
+    ++status_.images_done;
+    status_.fraction = std::max(status_.fraction, image_fraction(status_, image_share_));
+    now = status_;
+  }
+  publish_progress(now);
+}
+
+void SequencerCore::publish_progress(const SequencerStatus& status) {
+  parts.events.publish("progress", {{"job", status.job ? nlohmann::json(job_kind_name(*status.job))
+                                                       : nlohmann::json(nullptr)},
+                                    {"id", status.job_id},
+                                    {"step", status.step},
+                                    {"lamp", status.lamp},
+                                    {"images_done", status.images_done},
+                                    {"images_total", status.images_total},
+                                    {"fraction", status.fraction}});
 }
 
 void SequencerCore::warn(const std::string& message) {

@@ -13,7 +13,6 @@
 #include "folder_record.hpp"
 #include "horizon/daemon/store/ids.hpp"
 #include "horizon/daemon/store/store_error.hpp"
-#include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 #include "store_files.hpp"
@@ -32,10 +31,10 @@ class Problems {
  public:
   void add(const std::string& problem) { problems_.push_back(problem); }
   bool empty() const { return problems_.empty(); }
-  void throw_if_any(const fs::path& file) const {
+  void throw_if_any(const std::string& label) const {
     if (problems_.empty())
       return;
-    std::string text = file.string() + " cannot be read:";
+    std::string text = label + " cannot be read:";
     for (const auto& problem : problems_)
       text += "\n" + problem;
     throw StoreError(StoreErrorCode::Unreadable, text);
@@ -139,7 +138,11 @@ class CalibrationRecord final : public FolderRecord {
   std::vector<ImageSlot> expected_slots() const override;
   std::optional<ImageRef> recorded(const ImageSlot& slot) const override;
   void record(const ImageSlot& slot, const ImageRef& ref, const json& details) override;
-  void save() const override;
+  std::optional<std::uintmax_t> recorded_bytes(const ImageSlot& slot) const override;
+  void save(const DurableWriter& disk) const override;
+  std::unique_ptr<FolderRecord> clone() const override {
+    return std::make_unique<CalibrationRecord>(*this);
+  }
 
   std::string id() const { return document_["id"]; }
   const json& document() const { return document_; }
@@ -214,18 +217,24 @@ void CalibrationRecord::record(const ImageSlot& slot, const ImageRef& ref, const
     throw StoreError(StoreErrorCode::ImageRejected, "a calibration set holds no target images");
 }
 
-void CalibrationRecord::save() const {
-  const std::string text = document_.dump(2) + "\n";
-  with_write_errors(std::string(kCalibrationManifestFile) + " of " + name(), [&] {
-    pipeline::write_file_atomically(folder_ / kCalibrationManifestFile, text);
-  });
+std::optional<std::uintmax_t> CalibrationRecord::recorded_bytes(const ImageSlot& slot) const {
+  const json* found = entry(slot);
+  if (!found || !found->contains("bytes") || !(*found)["bytes"].is_number_unsigned())
+    return std::nullopt;
+  return (*found)["bytes"].get<std::uintmax_t>();
+}
+
+void CalibrationRecord::save(const DurableWriter& disk) const {
+  disk.write(folder_ / kCalibrationManifestFile, document_.dump(2) + "\n",
+             std::string(kCalibrationManifestFile) + " of " + name());
 }
 
 }  // namespace
 
 std::unique_ptr<FolderRecord> load_calibration_record(const fs::path& folder) {
-  const fs::path file = folder / kCalibrationManifestFile;
-  json document = json::parse(read_manifest_text(file), nullptr, false);
+  const std::string label = manifest_label(folder, kCalibrationManifestFile);
+  json document =
+      json::parse(read_manifest_text(folder / kCalibrationManifestFile, label), nullptr, false);
   Problems problems;
   if (document.is_discarded())
     problems.add("not valid JSON");
@@ -234,7 +243,7 @@ std::unique_ptr<FolderRecord> load_calibration_record(const fs::path& folder) {
   if (problems.empty() && document["id"] != folder.filename().string())
     problems.add("its id is " + document["id"].dump() + ", but its folder is named \"" +
                  folder.filename().string() + "\": rename one to match the other");
-  problems.throw_if_any(file);
+  problems.throw_if_any(label);
   return std::make_unique<CalibrationRecord>(folder, std::move(document));
 }
 
@@ -256,7 +265,7 @@ std::unique_ptr<FolderRecord> new_calibration_record(const fs::path& folder, con
                 {"details", plan.details}};
   Problems problems;
   check_document(document, problems);
-  problems.throw_if_any(folder / kCalibrationManifestFile);
+  problems.throw_if_any(manifest_label(folder, kCalibrationManifestFile));
   return std::make_unique<CalibrationRecord>(folder, std::move(document));
 }
 
@@ -281,6 +290,22 @@ CalibrationInfo calibration_info(const FolderRecord& record) {
   info.details = document.value("details", json::object());
   info.missing = record.missing();
   info.folder = record.folder();
+  const std::vector<std::string> damage = image_damage(record, false);
+  if (!damage.empty()) {
+    info.recorded_state = info.state;
+    info.state = kDamaged;
+    info.problem = joined_problems(damage);
+  }
+  return info;
+}
+
+CalibrationInfo unreadable_calibration_info(const std::string& id, const fs::path& folder,
+                                            const std::string& problem) {
+  CalibrationInfo info;
+  info.id = id;
+  info.state = kUnreadable;
+  info.folder = folder;
+  info.problem = problem;
   return info;
 }
 

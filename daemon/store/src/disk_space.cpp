@@ -20,6 +20,21 @@ std::string megabytes_text(std::uintmax_t bytes) {
   return std::to_string((bytes + 999'999) / 1'000'000) + " MB";
 }
 
+std::string bytes_text(std::uintmax_t bytes, Rounding rounding) {
+  const auto rounded = [&](double value) {
+    return static_cast<long long>(rounding == Rounding::Up ? std::ceil(value) : std::floor(value));
+  };
+  const double value = static_cast<double>(bytes);
+  if (bytes < 1'000'000) {
+    return std::to_string(rounded(value / 1e3)) + " kB";
+  }
+  if (bytes < 10'000'000) {
+    const long long tenths = rounded(value / 1e5);
+    return std::to_string(tenths / 10) + "." + std::to_string(tenths % 10) + " MB";
+  }
+  return std::to_string(rounded(value / 1e6)) + " MB";
+}
+
 void require_free_space(const FreeSpaceProbe& probe, const std::filesystem::path& folder,
                         std::uintmax_t needed, const std::string& what) {
   const std::uintmax_t available = probe.available_bytes(folder);
@@ -27,9 +42,10 @@ void require_free_space(const FreeSpaceProbe& probe, const std::filesystem::path
     return;
   // Rounded down, so "needs 13 MB, 13 MB free" cannot happen.
   const std::string free_text = std::to_string(available / 1'000'000) + " MB";
-  throw StoreError(StoreErrorCode::DiskFull,
-                   what + " needs " + megabytes_text(needed) + ", " + free_text + " free on " +
-                       folder.string() + "; free some space (delete old sessions) and try again");
+  throw StoreError(StoreErrorCode::DiskFull, what + " needs " + megabytes_text(needed) + ", " +
+                                                 free_text +
+                                                 " free on the state directory's disk; free some "
+                                                 "space (delete old sessions) and try again");
 }
 
 }  // namespace horizon::daemon

@@ -5,6 +5,7 @@
 #include <cerrno>
 
 #include "horizon/daemon/store/store_error.hpp"
+#include "horizon/pipeline/io/atomic_file.hpp"
 
 namespace horizon::daemon {
 namespace {
@@ -32,7 +33,20 @@ class SystemHardLinker final : public HardLinker {
   }
 };
 
+class SystemFileWriter final : public FileWriter {
+ public:
+  using FileWriter::write_atomically;
+  void write_atomically(const fs::path& file, std::span<const unsigned char> bytes) const override {
+    pipeline::write_file_atomically(file, bytes);
+  }
+};
+
 }  // namespace
+
+void FileWriter::write_atomically(const fs::path& file, std::string_view text) const {
+  const auto* data = reinterpret_cast<const unsigned char*>(text.data());
+  write_atomically(file, std::span<const unsigned char>(data, text.size()));
+}
 
 std::shared_ptr<const FreeSpaceProbe> system_free_space() {
   return std::make_shared<SystemFreeSpace>();
@@ -40,6 +54,10 @@ std::shared_ptr<const FreeSpaceProbe> system_free_space() {
 
 std::shared_ptr<const HardLinker> system_hard_linker() {
   return std::make_shared<SystemHardLinker>();
+}
+
+std::shared_ptr<const FileWriter> system_file_writer() {
+  return std::make_shared<SystemFileWriter>();
 }
 
 }  // namespace horizon::daemon

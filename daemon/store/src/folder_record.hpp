@@ -6,6 +6,7 @@
 // state changes are written once against this interface.
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -16,6 +17,7 @@
 #include <tuple>
 #include <vector>
 
+#include "horizon/daemon/store/durable_writer.hpp"
 #include "horizon/daemon/store/image_slot.hpp"
 #include "horizon/daemon/store/records.hpp"
 #include "horizon/pipeline/io/session.hpp"
@@ -42,20 +44,43 @@ class FolderRecord {
   virtual void record(const ImageSlot& slot, const pipeline::ImageRef& ref,
                       const nlohmann::json& details) = 0;
 
-  // Writes the manifest atomically; throws StoreError when it is not valid.
-  virtual void save() const = 0;
+  // The size the image had when it was stored, when the manifest says
+  // (records written before the store kept sizes do not).
+  virtual std::optional<std::uintmax_t> recorded_bytes(const ImageSlot& slot) const = 0;
+
+  // Writes the manifest atomically; throws StoreError when it is not valid or
+  // cannot be written.
+  virtual void save(const DurableWriter& disk) const = 0;
+  // A copy, for the store to hold while its manifest cannot be written.
+  virtual std::unique_ptr<FolderRecord> clone() const = 0;
 
   MissingImages missing() const;
   bool expects(const ImageSlot& slot) const;
+  // "sessions/ID": the folder relative to the state directory, for messages.
+  std::string label() const;
 };
 
 using RecordLoader = std::function<std::unique_ptr<FolderRecord>(const std::filesystem::path&)>;
 
-// The records of every folder under `parent` named by a valid id; one whose
-// manifest cannot be read is skipped (the recovery report names it), so a bad
-// folder never hides the others.
-std::vector<std::unique_ptr<FolderRecord>> load_readable_records(
-    const std::filesystem::path& parent, const RecordLoader& load);
+// A folder under sessions/ or calibrations/: its record, or why it has none.
+struct ScannedFolder {
+  std::string id;
+  std::unique_ptr<FolderRecord> record;  // null when unreadable
+  std::string problem;                   // why it is unreadable
+};
+
+// Every folder under `parent` named by a valid id, in no particular order;
+// one whose manifest cannot be read comes with the reason, so a bad folder
+// neither hides the others nor is hidden itself.
+std::vector<ScannedFolder> scan_folders(const std::filesystem::path& parent,
+                                        const RecordLoader& load);
+
+// What is wrong with the images `record` lists: each one missing, or of
+// another size than it was stored at, and with `verify_checksums` each one
+// whose sha256 differs (reads every image: for resume, not for listings).
+std::vector<std::string> image_damage(const FolderRecord& record, bool verify_checksums);
+// The problems as one line: "target/N.png is missing; dark.png is 12 bytes, ...".
+std::string joined_problems(const std::vector<std::string>& problems);
 
 // Newest first, by creation time and then id.
 template <typename Info>
@@ -72,8 +97,13 @@ std::unique_ptr<FolderRecord> load_session_record(const std::filesystem::path& f
 std::unique_ptr<FolderRecord> new_session_record(const std::filesystem::path& folder,
                                                  pipeline::SessionManifest manifest,
                                                  bool capture_dark, cv::Size frame_size);
-// Session-only facts, from a record made by the two functions above.
+// Session-only facts, from a record made by the two functions above; a
+// session whose images are damaged (image_damage, without checksums) is
+// reported kDamaged with the reason.
 SessionInfo session_info(const FolderRecord& record);
+// A session folder whose session.json cannot be read, and why.
+SessionInfo unreadable_session_info(const std::string& id, const std::filesystem::path& folder,
+                                    const std::string& problem);
 // Records which calibration set the session's white references come from.
 void set_session_calibration(FolderRecord& record, const nlohmann::json& block);
 pipeline::SessionManifest session_manifest(const FolderRecord& record);
@@ -85,6 +115,9 @@ std::unique_ptr<FolderRecord> new_calibration_record(const std::filesystem::path
                                                      const std::string& created,
                                                      const NewCalibration& plan);
 CalibrationInfo calibration_info(const FolderRecord& record);
+CalibrationInfo unreadable_calibration_info(const std::string& id,
+                                            const std::filesystem::path& folder,
+                                            const std::string& problem);
 void set_calibration_checks(FolderRecord& record, const nlohmann::json& checks);
 
 inline constexpr const char* kCalibrationManifestFile = "calibration.json";

@@ -28,17 +28,23 @@ void require_state(const FolderRecord& record, const std::string& state, const s
                                                    ": it is " + record.state() + ", not " + state);
 }
 
-pipeline::ImageRef store_image(FolderRecord& record, const ImageSlot& slot, const Bytes& png,
-                               const nlohmann::json& details) {
+nlohmann::json with_size(nlohmann::json details, std::uintmax_t bytes) {
+  if (!details.is_object())
+    details = nlohmann::json::object();
+  details["bytes"] = bytes;
+  return details;
+}
+
+bool store_image(const DurableWriter& disk, FolderRecord& record, const ImageSlot& slot,
+                 const Bytes& png, const nlohmann::json& details) {
   require_state(record, kCapturing, "store " + slot.description() + " in");
   const std::string what = slot.file() + " of " + record.name();
   const pipeline::ImageRef ref =
-      put_image(record.folder(), slot.file(), png, record.recorded(slot), what);
+      put_image(disk, record.folder(), slot.file(), png, record.recorded(slot), what);
   if (record.recorded(slot) == ref)
-    return ref;  // a retry: the manifest already says so
-  record.record(slot, ref, details);
-  record.save();
-  return ref;
+    return false;  // a retry: the manifest already says so
+  record.record(slot, ref, with_size(details, png.size()));
+  return true;
 }
 
 void complete(FolderRecord& record) {
@@ -48,7 +54,6 @@ void complete(FolderRecord& record) {
     throw StoreError(StoreErrorCode::Incomplete,
                      record.name() + " cannot be complete: it lacks " + missing.description());
   record.set_state(kComplete, std::nullopt);
-  record.save();
 }
 
 bool adopt_unrecorded_images(FolderRecord& record, const std::string& label,
@@ -66,8 +71,9 @@ bool adopt_unrecorded_images(FolderRecord& record, const std::string& label,
                                        ")");
       continue;
     }
-    record.record(slot, {slot.file(), pipeline::sha256_file(path)},
-                  {{"recovered", "found on disk after an interruption"}});
+    record.record(
+        slot, {slot.file(), pipeline::sha256_file(path)},
+        with_size({{"recovered", "found on disk after an interruption"}}, fs::file_size(path)));
     report.recorded_images.push_back(name);
     changed = true;
   }

@@ -35,7 +35,11 @@ class SessionRecord final : public FolderRecord {
   std::vector<ImageSlot> expected_slots() const override;
   std::optional<ImageRef> recorded(const ImageSlot& slot) const override;
   void record(const ImageSlot& slot, const ImageRef& ref, const json& details) override;
-  void save() const override;
+  std::optional<std::uintmax_t> recorded_bytes(const ImageSlot& slot) const override;
+  void save(const DurableWriter& disk) const override;
+  std::unique_ptr<FolderRecord> clone() const override {
+    return std::make_unique<SessionRecord>(*this);
+  }
 
   const pipeline::SessionManifest& manifest() const { return manifest_; }
   pipeline::SessionManifest& manifest() { return manifest_; }
@@ -142,33 +146,54 @@ void SessionRecord::record(const ImageSlot& slot, const ImageRef& ref, const jso
     image_extra(slot).update(extra);
 }
 
-void SessionRecord::save() const {
+std::optional<std::uintmax_t> SessionRecord::recorded_bytes(const ImageSlot& slot) const {
+  const json* entry = nullptr;
+  const auto images = manifest_.extra.find("images");
+  const auto geometry = manifest_.extra.find("geometry");
+  const std::string group = slot.kind == ImageSlot::Kind::White ? "white" : "target";
+  if (slot.kind == ImageSlot::Kind::Checkerboard) {
+    if (geometry != manifest_.extra.end() && geometry->contains("checkerboard"))
+      entry = &(*geometry)["checkerboard"];
+  } else if (images != manifest_.extra.end() && images->is_object()) {
+    if (slot.kind == ImageSlot::Kind::Dark && images->contains("dark"))
+      entry = &(*images)["dark"];
+    else if (slot.kind != ImageSlot::Kind::Dark && images->contains(group) &&
+             (*images)[group].contains(slot.lamp))
+      entry = &(*images)[group][slot.lamp];
+  }
+  if (!entry || !entry->is_object() || !entry->contains("bytes") ||
+      !(*entry)["bytes"].is_number_unsigned())
+    return std::nullopt;
+  return (*entry)["bytes"].get<std::uintmax_t>();
+}
+
+void SessionRecord::save(const DurableWriter& disk) const {
+  std::string text;
   try {
-    with_write_errors("session.json of " + name(),
-                      [&] { pipeline::write_session_manifest(folder_, manifest_); });
+    text = pipeline::session_manifest_text(manifest_);
   } catch (const pipeline::FormatError& error) {
     throw StoreError(StoreErrorCode::InvalidManifest,
                      "session.json of " + name() + " would not be valid:\n" + error.what());
   }
+  disk.write(folder_ / pipeline::kSessionManifestFile, text, "session.json of " + name());
 }
 
 }  // namespace
 
 std::unique_ptr<FolderRecord> load_session_record(const fs::path& folder) {
-  const std::string text = read_manifest_text(folder / pipeline::kSessionManifestFile);
+  const std::string label = manifest_label(folder, pipeline::kSessionManifestFile);
+  const std::string text = read_manifest_text(folder / pipeline::kSessionManifestFile, label);
   try {
     pipeline::SessionManifest manifest = pipeline::parse_session_manifest(text);
     // The API finds a session by its folder's name, so the two must agree.
     if (manifest.id != folder.filename().string())
-      throw StoreError(StoreErrorCode::Unreadable,
-                       (folder / pipeline::kSessionManifestFile).string() + " says its id is \"" +
-                           manifest.id + "\", but its folder is named \"" +
-                           folder.filename().string() + "\": rename one to match the other");
+      throw StoreError(StoreErrorCode::Unreadable, label + " says its id is \"" + manifest.id +
+                                                       "\", but its folder is named \"" +
+                                                       folder.filename().string() +
+                                                       "\": rename one to match the other");
     return std::make_unique<SessionRecord>(folder, std::move(manifest));
   } catch (const pipeline::FormatError& error) {
-    throw StoreError(
-        StoreErrorCode::Unreadable,
-        (folder / pipeline::kSessionManifestFile).string() + " cannot be read:\n" + error.what());
+    throw StoreError(StoreErrorCode::Unreadable, label + " cannot be read:\n" + error.what());
   }
 }
 
@@ -183,13 +208,32 @@ std::unique_ptr<FolderRecord> new_session_record(const fs::path& folder,
 SessionInfo session_info(const FolderRecord& record) {
   const auto& manifest = dynamic_cast<const SessionRecord&>(record).manifest();
   const json calibration = manifest.extra.value("calibration", json::object());
-  return SessionInfo{manifest.id,
-                     manifest.created,
-                     manifest.state,
-                     record.failure(),
-                     calibration.is_object() ? calibration.value("id", "") : "",
-                     record.missing(),
-                     record.folder()};
+  SessionInfo info{manifest.id,
+                   manifest.created,
+                   manifest.state,
+                   record.failure(),
+                   calibration.is_object() ? calibration.value("id", "") : "",
+                   record.missing(),
+                   record.folder(),
+                   "",
+                   ""};
+  const std::vector<std::string> damage = image_damage(record, false);
+  if (!damage.empty()) {
+    info.recorded_state = info.state;
+    info.state = kDamaged;
+    info.problem = joined_problems(damage);
+  }
+  return info;
+}
+
+SessionInfo unreadable_session_info(const std::string& id, const fs::path& folder,
+                                    const std::string& problem) {
+  SessionInfo info;
+  info.id = id;
+  info.state = kUnreadable;
+  info.folder = folder;
+  info.problem = problem;
+  return info;
 }
 
 void set_session_calibration(FolderRecord& record, const json& block) {

@@ -59,15 +59,84 @@ std::unique_ptr<SessionStore> SessionStore::open(const fs::path& state_dir, Stor
   create_directories_durably(state_dir / "sessions");
   const int lock_fd = lock_state_dir(state_dir);
   std::unique_ptr<SessionStore> store(new SessionStore(state_dir, std::move(options), lock_fd));
-  store->recovery_ = recover_state_dir(state_dir);
+  Recovery recovery = recover_state_dir(state_dir, store->disk_);
+  store->recovery_ = std::move(recovery.report);
+  for (auto& record : recovery.unsaved) {
+    const fs::path folder = record->folder();
+    store->unsaved_[folder] = std::move(record);
+  }
   return store;
 }
 
 SessionStore::SessionStore(fs::path state_dir, StoreOptions options, int lock_fd)
-    : state_dir_(std::move(state_dir)), options_(std::move(options)), lock_fd_(lock_fd) {}
+    : state_dir_(std::move(state_dir)),
+      options_(std::move(options)),
+      disk_(options_.file_writer, options_.free_space, state_dir_),
+      lock_fd_(lock_fd) {}
 
 SessionStore::~SessionStore() {
   ::close(lock_fd_);
+}
+
+// ---- the one way in: lock, unsaved records, messages ----------------------
+
+void SessionStore::locked(const std::function<void()>& operation) const {
+  std::lock_guard lock(mutex_);
+  write_unsaved();
+  try {
+    operation();
+  } catch (const StoreError& error) {
+    throw StoreError(error.code(), relative(error.what()));
+  }
+}
+
+std::string SessionStore::relative(const std::string& message) const {
+  // The store's own messages name record files relative to the state
+  // directory already; this catches the file system's (a folder that could
+  // not be fsynced, renamed, ...), so no absolute path reaches the API.
+  std::string text = message;
+  const std::string root = state_dir_.string();
+  for (const std::string& prefix : {root + "/", root}) {
+    const std::string replacement = prefix == root ? "the state directory" : "";
+    for (std::size_t at = text.find(prefix); at != std::string::npos;
+         at = text.find(prefix, at + replacement.size()))
+      text.replace(at, prefix.size(), replacement);
+  }
+  return text;
+}
+
+SessionStore::Record SessionStore::load_record(const fs::path& folder, const Loader& load) const {
+  const auto held = unsaved_.find(folder);
+  if (held != unsaved_.end())
+    return held->second->clone();
+  return load(folder);
+}
+
+void SessionStore::save_fact(const FolderRecord& record) const {
+  try {
+    record.save(disk_);
+    unsaved_.erase(record.folder());
+  } catch (const StoreError& error) {
+    if (error.code() == StoreErrorCode::DiskFull)
+      unsaved_[record.folder()] = record.clone();
+    throw;
+  }
+}
+
+void SessionStore::save_change(const FolderRecord& record) const {
+  record.save(disk_);
+  unsaved_.erase(record.folder());
+}
+
+void SessionStore::write_unsaved() const {
+  for (auto held = unsaved_.begin(); held != unsaved_.end();) {
+    try {
+      held->second->save(disk_);
+      held = unsaved_.erase(held);
+    } catch (const StoreError&) {
+      ++held;  // still no room: kept, and tried again at the next call
+    }
+  }
 }
 
 fs::path SessionStore::calibrations_dir() const {
@@ -84,17 +153,19 @@ fs::path SessionStore::existing_folder(const fs::path& parent, const std::string
   const fs::path folder = parent / id;
   std::error_code error;
   if (!fs::is_directory(fs::symlink_status(folder, error)))
-    throw StoreError(StoreErrorCode::NotFound,
-                     std::string("there is no ") + kind + " \"" + id + "\" in " + parent.string());
+    throw StoreError(StoreErrorCode::NotFound, std::string("there is no ") + kind + " \"" + id +
+                                                   "\" (see GET /" + kind +
+                                                   "s for those there are)");
   return folder;
 }
 
-std::unique_ptr<FolderRecord> SessionStore::load_calibration(const std::string& id) const {
-  return load_calibration_record(existing_folder(calibrations_dir(), id, "calibration"));
+SessionStore::Record SessionStore::load_calibration(const std::string& id) const {
+  return load_record(existing_folder(calibrations_dir(), id, "calibration"),
+                     &load_calibration_record);
 }
 
-std::unique_ptr<FolderRecord> SessionStore::load_session(const std::string& id) const {
-  return load_session_record(existing_folder(sessions_dir(), id, "session"));
+SessionStore::Record SessionStore::load_session(const std::string& id) const {
+  return load_record(existing_folder(sessions_dir(), id, "session"), &load_session_record);
 }
 
 // Two captures started within the same second get -2, -3, ...
@@ -114,15 +185,18 @@ std::string SessionStore::unique_id(const fs::path& parent, const std::string& n
 CalibrationInfo SessionStore::create_calibration(const NewCalibration& request) {
   if (request.frame_size.empty())
     throw StoreError(StoreErrorCode::ImageRejected, "a calibration needs the camera's frame size");
-  std::lock_guard lock(mutex_);
-  require_free_space(*options_.free_space, state_dir_, calibration_bytes(request, options_.margin),
-                     "a calibration");
-  const auto now = options_.clock();
-  const std::string id = unique_id(calibrations_dir(), request.name, now);
-  build_folder(calibrations_dir(), id, [&](const fs::path& staging) {
-    new_calibration_record(staging, id, iso_utc(now), request)->save();
+  CalibrationInfo info;
+  locked([&] {
+    require_free_space(*options_.free_space, state_dir_,
+                       calibration_bytes(request, options_.margin), "a calibration");
+    const auto now = options_.clock();
+    const std::string id = unique_id(calibrations_dir(), request.name, now);
+    build_folder(calibrations_dir(), id, [&](const fs::path& staging) {
+      new_calibration_record(staging, id, iso_utc(now), request)->save(disk_);
+    });
+    info = with_current(calibration_info(*load_calibration(id)));
   });
-  return with_current(calibration_info(*load_calibration(id)));
+  return info;
 }
 
 pipeline::ImageRef SessionStore::write_calibration_image(const std::string& id,
@@ -131,51 +205,87 @@ pipeline::ImageRef SessionStore::write_calibration_image(const std::string& id,
                                                          const nlohmann::json& details) {
   require_valid_id(id, "calibration");
   const Bytes png = image.empty() ? Bytes{} : encode_png(image);  // outside the lock: slow
-  std::lock_guard lock(mutex_);
-  auto record = load_calibration(id);
-  check_image(*record, slot, image);
-  return store_image(*record, slot, png, details);
+  pipeline::ImageRef ref;
+  locked([&] {
+    auto record = load_calibration(id);
+    check_image(*record, slot, image);
+    if (store_image(disk_, *record, slot, png, details))
+      save_fact(*record);
+    ref = *record->recorded(slot);
+  });
+  return ref;
 }
 
 CalibrationInfo SessionStore::complete_calibration(const std::string& id,
                                                    const nlohmann::json& checks) {
-  std::lock_guard lock(mutex_);
-  auto record = load_calibration(id);
-  set_calibration_checks(*record, checks);
-  complete(*record);
-  return with_current(calibration_info(*record));
+  CalibrationInfo info;
+  locked([&] {
+    auto record = load_calibration(id);
+    set_calibration_checks(*record, checks);
+    complete(*record);
+    save_change(*record);
+    info = with_current(calibration_info(*record));
+  });
+  return info;
 }
 
 CalibrationInfo SessionStore::fail_calibration(const std::string& id, const Failure& failure,
                                                const nlohmann::json& checks) {
-  std::lock_guard lock(mutex_);
-  auto record = load_calibration(id);
-  set_calibration_checks(*record, checks);
-  record->set_state(kFailed, failure);
-  record->save();
-  return with_current(calibration_info(*record));
+  CalibrationInfo info;
+  locked([&] {
+    auto record = load_calibration(id);
+    set_calibration_checks(*record, checks);
+    record->set_state(kFailed, failure);
+    save_fact(*record);
+    info = with_current(calibration_info(*record));
+  });
+  return info;
+}
+
+CalibrationInfo SessionStore::calibration_of(const ScannedFolder& folder) const {
+  if (!folder.record)
+    return with_current(unreadable_calibration_info(folder.id, calibrations_dir() / folder.id,
+                                                    relative(folder.problem)));
+  return with_current(calibration_info(*folder.record));
 }
 
 std::vector<CalibrationInfo> SessionStore::calibrations() const {
-  std::lock_guard lock(mutex_);
   std::vector<CalibrationInfo> found;
-  for (const auto& record : load_readable_records(calibrations_dir(), &load_calibration_record))
-    found.push_back(with_current(calibration_info(*record)));
-  sort_newest_first(found);
+  locked([&] {
+    const Loader load = [this](const fs::path& folder) {
+      return load_record(folder, &load_calibration_record);
+    };
+    for (const ScannedFolder& folder : scan_folders(calibrations_dir(), load))
+      found.push_back(calibration_of(folder));
+    sort_newest_first(found);
+  });
   return found;
 }
 
 CalibrationInfo SessionStore::calibration(const std::string& id) const {
-  std::lock_guard lock(mutex_);
-  return with_current(calibration_info(*load_calibration(id)));
+  CalibrationInfo info;
+  locked([&] { info = calibration_locked(id); });
+  return info;
+}
+
+CalibrationInfo SessionStore::calibration_locked(const std::string& id) const {
+  const fs::path folder = existing_folder(calibrations_dir(), id, "calibration");
+  ScannedFolder scanned{id, nullptr, ""};
+  try {
+    scanned.record = load_record(folder, &load_calibration_record);
+  } catch (const StoreError& error) {
+    if (error.code() != StoreErrorCode::Unreadable)
+      throw;
+    scanned.problem = error.what();
+  }
+  return calibration_of(scanned);
 }
 
 void SessionStore::set_current_calibration(const std::string& id) {
-  std::lock_guard lock(mutex_);
-  auto record = load_calibration(id);
-  require_state(*record, kComplete, "use");
-  with_write_errors(kCurrentCalibrationFile, [&] {
-    pipeline::write_file_atomically(state_dir_ / kCurrentCalibrationFile, id + "\n");
+  locked([&] {
+    auto record = load_calibration(id);
+    require_state(*record, kComplete, "use");
+    disk_.write(state_dir_ / kCurrentCalibrationFile, id + "\n", kCurrentCalibrationFile);
   });
 }
 
@@ -188,15 +298,19 @@ std::optional<std::string> SessionStore::current_calibration_id() const {
 }
 
 std::optional<CalibrationInfo> SessionStore::current_calibration() const {
-  std::lock_guard lock(mutex_);
-  const auto id = current_calibration_id();
-  if (!id)
-    return std::nullopt;
-  try {
-    return with_current(calibration_info(*load_calibration(*id)));
-  } catch (const StoreError&) {
-    return std::nullopt;  // deleted or unreadable: as if none were current
-  }
+  std::optional<CalibrationInfo> current;
+  locked([&] {
+    const auto id = current_calibration_id();
+    if (!id)
+      return;
+    try {
+      current = calibration_locked(*id);
+    } catch (const StoreError& error) {
+      if (error.code() != StoreErrorCode::NotFound)
+        throw;  // deleted: as if none were current
+    }
+  });
+  return current;
 }
 
 CalibrationInfo SessionStore::with_current(CalibrationInfo info) const {

@@ -24,6 +24,8 @@ std::string_view code_name(StoreErrorCode code) {
       return "disk_full";
     case StoreErrorCode::Unreadable:
       return "unreadable";
+    case StoreErrorCode::Damaged:
+      return "damaged";
     case StoreErrorCode::InvalidManifest:
       return "invalid_manifest";
     case StoreErrorCode::StateDirBusy:

@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include "horizon/daemon/store/store_error.hpp"
-#include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 
 namespace horizon::daemon::store_detail {
@@ -71,19 +70,6 @@ void rename_durably(const fs::path& from, const fs::path& to) {
     sync_directory(from.parent_path());
 }
 
-void with_write_errors(const std::string& what, const std::function<void()>& write) {
-  try {
-    write();
-  } catch (const std::system_error& error) {
-    const int value = error.code().value();
-    const bool full =
-        error.code().category() == std::generic_category() && (value == ENOSPC || value == EDQUOT);
-    throw StoreError(full ? StoreErrorCode::DiskFull : StoreErrorCode::Io,
-                     "cannot store " + what + ": " + error.what() +
-                         (full ? " (the disk is full: free some space)" : ""));
-  }
-}
-
 Bytes encode_png(const cv::Mat& image) {
   Bytes bytes;
   // zlib level 1: a 2 MP 16-bit camera frame encodes in 0.24 s instead of
@@ -105,16 +91,25 @@ Bytes read_file(const fs::path& file) {
   return bytes;
 }
 
-std::string read_manifest_text(const fs::path& file) {
+std::string manifest_label(const fs::path& folder, const std::string& file) {
+  return folder.parent_path().filename().string() + "/" + folder.filename().string() + "/" + file;
+}
+
+std::string read_manifest_text(const fs::path& file, const std::string& label) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
-    throw StoreError(StoreErrorCode::Unreadable, "cannot open " + file.string());
+    throw StoreError(StoreErrorCode::Unreadable,
+                     "cannot open " + label + ": " + std::generic_category().message(errno));
   std::ostringstream text;
   text << in.rdbuf();
+  if (in.bad())
+    throw StoreError(StoreErrorCode::Unreadable,
+                     "cannot read " + label + ": " + std::generic_category().message(errno));
   return text.str();
 }
 
-pipeline::ImageRef put_image(const fs::path& folder, const std::string& file, const Bytes& png,
+pipeline::ImageRef put_image(const DurableWriter& disk, const fs::path& folder,
+                             const std::string& file, const Bytes& png,
                              const std::optional<pipeline::ImageRef>& recorded,
                              const std::string& what) {
   const std::string sha256 = pipeline::sha256_hex(png);
@@ -132,21 +127,19 @@ pipeline::ImageRef put_image(const fs::path& folder, const std::string& file, co
     if (on_disk == sha256)
       return {file, sha256};  // a retry of a write that reached the disk
     throw StoreError(StoreErrorCode::ImageExists,
-                     what + ": " + path.string() + " exists with other bytes (sha256 " +
-                         abbreviated(on_disk) + "); it is kept and the new image refused");
+                     what + ": a file with other bytes (sha256 " + abbreviated(on_disk) +
+                         ") is already there; it is kept and the new image refused");
   }
-  with_write_errors(what, [&] {
-    create_directories_durably(path.parent_path());
-    pipeline::write_file_atomically(path, png);
-  });
+  create_directories_durably(path.parent_path());
+  disk.write(path, png, what);
   return {file, sha256};
 }
 
-bool link_or_copy(const HardLinker& linker, const fs::path& from, const fs::path& to,
-                  const std::string& sha256) {
+bool link_or_copy(const HardLinker& linker, const DurableWriter& disk, const fs::path& from,
+                  const fs::path& to, const std::string& sha256) {
   const Bytes bytes = read_file(from);
   if (pipeline::sha256_hex(bytes) != sha256)
-    throw StoreError(StoreErrorCode::Unreadable,
+    throw StoreError(StoreErrorCode::Damaged,
                      from.string() + " no longer holds the image its manifest records (sha256 " +
                          abbreviated(sha256) +
                          "); the calibration set is damaged: calibrate again");
@@ -158,8 +151,7 @@ bool link_or_copy(const HardLinker& linker, const fs::path& from, const fs::path
   }
   if (!copy_would_do(error))
     io_failure("cannot link " + from.string() + " as", to, error.value());
-  with_write_errors("a copy of " + from.string(),
-                    [&] { pipeline::write_file_atomically(to, bytes); });
+  disk.write(to, bytes, "a copy of " + from.string());
   return true;
 }
 

@@ -151,12 +151,16 @@ ImageRef write_session_image(const fs::path& folder, const std::string& file,
   return ImageRef{file, sha256_hex(png)};
 }
 
-void write_session_manifest(const fs::path& folder, const SessionManifest& manifest) {
+std::string session_manifest_text(const SessionManifest& manifest) {
   std::vector<FormatProblem> problems;
-  const std::string text = checked_manifest_text(manifest, problems);
+  std::string text = checked_manifest_text(manifest, problems);
   if (io_detail::has_blocking_problem(problems, true))
     throw FormatError(problems);
-  write_file_atomically(folder / kSessionManifestFile, text);
+  return text;
+}
+
+void write_session_manifest(const fs::path& folder, const SessionManifest& manifest) {
+  write_file_atomically(folder / kSessionManifestFile, session_manifest_text(manifest));
 }
 
 SessionManifest write_session(const fs::path& folder, SessionManifest manifest,

@@ -10,9 +10,12 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include "horizon/daemon/store/durable_writer.hpp"
 
 namespace horizon::daemon {
 
@@ -35,11 +38,15 @@ class LampLedger {
 
   // Reads `file` when it exists (a damaged file is a std::runtime_error naming
   // it: the totals are not silently reset); lamps not in it start at zero.
+  // Writes go through `writer` (the state directory's, so a test can fill the disk).
   LampLedger(std::filesystem::path file, std::vector<std::string> lamp_names,
-             LampLedgerParams params = {});
+             LampLedgerParams params = {},
+             std::shared_ptr<const FileWriter> writer = system_file_writer());
 
   // One period a lamp was on. Adds to its total, remembers it for the duty
-  // cycle and rewrites the file. Throws std::out_of_range for an unknown lamp.
+  // cycle and rewrites the file. Throws std::out_of_range for an unknown lamp,
+  // and StoreError (DiskFull, Io) when the file cannot be written: the totals
+  // in memory stay right and the next record writes them all.
   void record(const std::string& lamp, Clock::time_point on, Clock::time_point off);
 
   LampUsage usage(const std::string& lamp) const;
@@ -73,6 +80,7 @@ class LampLedger {
 
   std::filesystem::path file_;
   LampLedgerParams params_;
+  DurableWriter disk_;
   mutable std::mutex mutex_;
   std::map<std::string, Lamp> lamps_;
 };

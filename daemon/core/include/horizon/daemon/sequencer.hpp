@@ -76,9 +76,11 @@ SequencerSettings sequencer_settings(const config::RigConfig& rig);
 
 // A request the sequencer refuses before any job starts. `code` is stable:
 // "busy" (a job runs), "no_calibration", "calibration_incomplete",
-// "not_resumable", plus the store's codes passed through: a StoreError of the
-// store step becomes a SequencerRefusal with its code_name() ("not_found",
-// "invalid_id", "disk_full", ...).
+// "calibration_unreadable", "calibration_damaged" (the current set),
+// "not_resumable", "session_unreadable", "session_damaged", plus the store's
+// codes passed through: a StoreError of the store step becomes a
+// SequencerRefusal with its code_name() ("not_found", "invalid_id",
+// "disk_full", ...).
 class SequencerRefusal : public std::runtime_error {
  public:
   SequencerRefusal(std::string code, const std::string& message)
@@ -100,8 +102,8 @@ struct SequencerStatus {
   std::string job_id;  // the calibration or session id
   // For a person: "white reference under lamp NE", "pipeline: shadows", ...
   std::string step;
-  std::string lamp;  // the lamp being captured, "" otherwise
-  int images_done = 0;
+  std::string lamp;     // the lamp being captured, "" otherwise
+  int images_done = 0;  // stored durably (fsynced, renamed, in the manifest)
   int images_total = 0;
   double fraction = 0.0;  // of the whole job, 0..1
   std::optional<Prompt> prompt;

@@ -146,5 +146,8 @@ ImageRef write_session_image(const std::filesystem::path& folder, const std::str
                              const cv::Mat& image);
 // ...then validate the manifest and replace session.json atomically.
 void write_session_manifest(const std::filesystem::path& folder, const SessionManifest& manifest);
+// The text write_session_manifest writes, validated by the reader's own rules
+// (FormatError otherwise), for a writer that puts the file in place itself.
+std::string session_manifest_text(const SessionManifest& manifest);
 
 }  // namespace horizon::pipeline

@@ -29,6 +29,11 @@ std::uintmax_t estimate_bytes(cv::Size frame, int images, int map_planes,
 // "61 MB" (decimal megabytes, rounded up so a need is never understated).
 std::string megabytes_text(std::uintmax_t bytes);
 
+// "48 kB", "2.1 MB", "61 MB" (decimal, one decimal between 1 and 10 MB):
+// a need rounded up, what is free rounded down, so neither is overstated.
+enum class Rounding { Up, Down };
+std::string bytes_text(std::uintmax_t bytes, Rounding rounding);
+
 // Throws StoreError(DiskFull) "needs 61 MB, 12 MB free on /var/lib/horizond"
 // (prefixed with `what`) when fewer than `needed` bytes are free on `folder`.
 void require_free_space(const FreeSpaceProbe& probe, const std::filesystem::path& folder,

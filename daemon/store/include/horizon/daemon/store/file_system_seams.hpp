@@ -1,12 +1,15 @@
 #pragma once
 
-// The two questions the store asks the file system that a test must be able
-// to answer differently: how much space is free, and whether a hard link can
-// be made (it cannot across file systems, or on some network and FAT mounts).
+// What the store asks of the file system that a test must be able to answer
+// differently: how much space is free, whether a hard link can be made (it
+// cannot across file systems, or on some network and FAT mounts), and whether
+// a write reaches the disk (it does not when the disk is full).
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
+#include <string_view>
 #include <system_error>
 
 namespace horizon::daemon {
@@ -27,8 +30,21 @@ class HardLinker {
                                     const std::filesystem::path& link) const = 0;
 };
 
-// The real ones: std::filesystem::space(...).available and link(2).
+class FileWriter {
+ public:
+  virtual ~FileWriter() = default;
+  // Replaces `file` with `bytes` atomically and durably (temporary file, fsync,
+  // rename, fsync of the folder); throws std::system_error with the errno
+  // (ENOSPC when the disk is full) and leaves `file` as it was.
+  virtual void write_atomically(const std::filesystem::path& file,
+                                std::span<const unsigned char> bytes) const = 0;
+  void write_atomically(const std::filesystem::path& file, std::string_view text) const;
+};
+
+// The real ones: std::filesystem::space(...).available, link(2) and
+// pipeline::write_file_atomically.
 std::shared_ptr<const FreeSpaceProbe> system_free_space();
 std::shared_ptr<const HardLinker> system_hard_linker();
+std::shared_ptr<const FileWriter> system_file_writer();
 
 }  // namespace horizon::daemon

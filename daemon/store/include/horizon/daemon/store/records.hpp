@@ -22,6 +22,12 @@ inline constexpr const char* kCapturing = "capturing";
 inline constexpr const char* kInterrupted = "interrupted";
 inline constexpr const char* kComplete = "complete";
 inline constexpr const char* kFailed = "failed";
+// Two more that the store reports (in SessionInfo and CalibrationInfo) but
+// never writes: the folder's manifest cannot be read, or an image it lists is
+// missing or changed. Nothing is repaired or removed behind the user's back:
+// the reason says what is wrong; deleting the folder is the user's decision.
+inline constexpr const char* kUnreadable = "unreadable";
+inline constexpr const char* kDamaged = "damaged";
 
 // Why a capture failed, as recorded under "failure" ({code, message}).
 struct Failure {
@@ -46,9 +52,12 @@ struct CalibrationInfo {
   std::string id;
   std::string created;  // ISO 8601 UTC
   std::chrono::system_clock::time_point created_time;
-  std::string state;
+  std::string state;  // as recorded, or kUnreadable / kDamaged
   std::optional<Failure> failure;
-  bool current = false;  // the set new sessions use
+  // Why the set is unreadable or damaged (files relative to the state directory).
+  std::string problem;
+  std::string recorded_state;  // calibration.json's own state when damaged
+  bool current = false;        // the set new sessions use
   cv::Size frame_size;
   std::vector<std::string> lamps;
   std::map<std::string, pipeline::ImageRef> white;
@@ -77,12 +86,16 @@ struct NewSession {
 
 struct SessionInfo {
   std::string id;
-  std::string created;
-  std::string state;
+  std::string created;  // empty when unreadable
+  std::string state;    // session.json's, or kUnreadable / kDamaged
   std::optional<Failure> failure;
   std::string calibration_id;
   MissingImages missing;  // what `resume` still has to capture
   std::filesystem::path folder;
+  // Why the session is unreadable ("sessions/ID/session.json cannot be read:
+  // ...") or damaged ("target/N.png is missing"); empty otherwise.
+  std::string problem;
+  std::string recorded_state;  // session.json's own state when damaged
 };
 
 // What opening the store found and repaired after a crash, power loss or kill -9.
@@ -94,6 +107,9 @@ struct RecoveryReport {
   std::vector<std::string> orphaned_images;    // "sessions/ID/target/E.png -> …orphan (why)"
   std::vector<std::string> removed_temporary;  // leftovers of atomic writes and staging folders
   std::vector<std::string> unreadable;         // "sessions/ID: why"; left exactly as found
+  // "session ID: why": changed in memory, but its manifest cannot be written
+  // yet (a full disk); the store writes it as soon as a write succeeds.
+  std::vector<std::string> unsaved;
 
   bool empty() const;
   // One sentence per finding, for the log.

@@ -22,10 +22,20 @@
 //
 // One process at a time: open() takes the state directory's lock. The store
 // is safe to share between threads (the sequencer and the API's workers).
+//
+// A full disk loses no truth: when a manifest cannot be written after an
+// image was stored, or to record a job's end (failed, interrupted), the store
+// keeps the changed record in memory, reports it as it is, and writes it at
+// the start of its next call that finds room. Requests (resume, complete) are
+// refused instead and change nothing.
+//
+// Errors and reasons name files relative to the state directory
+// ("sessions/ID/session.json"), never by absolute path.
 
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -35,6 +45,7 @@
 #include <vector>
 
 #include "horizon/daemon/store/disk_space.hpp"
+#include "horizon/daemon/store/durable_writer.hpp"
 #include "horizon/daemon/store/file_system_seams.hpp"
 #include "horizon/daemon/store/image_slot.hpp"
 #include "horizon/daemon/store/records.hpp"
@@ -45,6 +56,7 @@ namespace horizon::daemon {
 struct StoreOptions {
   std::shared_ptr<const FreeSpaceProbe> free_space = system_free_space();
   std::shared_ptr<const HardLinker> hard_linker = system_hard_linker();
+  std::shared_ptr<const FileWriter> file_writer = system_file_writer();
   std::function<std::chrono::system_clock::time_point()> clock = [] {
     return std::chrono::system_clock::now();
   };
@@ -53,7 +65,8 @@ struct StoreOptions {
 
 namespace store_detail {
 class FolderRecord;
-}
+struct ScannedFolder;
+}  // namespace store_detail
 
 class SessionStore {
  public:
@@ -83,11 +96,13 @@ class SessionStore {
   CalibrationInfo complete_calibration(const std::string& id, const nlohmann::json& checks);
   CalibrationInfo fail_calibration(const std::string& id, const Failure& failure,
                                    const nlohmann::json& checks = nlohmann::json::object());
-  // Newest first.
+  // Newest first; unreadable and damaged sets are listed as sessions() lists sessions.
   std::vector<CalibrationInfo> calibrations() const;
   CalibrationInfo calibration(const std::string& id) const;
   // Only a complete set can become current.
   void set_current_calibration(const std::string& id);
+  // The current set (state kUnreadable or kDamaged when it is); nothing when
+  // none was made current or its folder is gone.
   std::optional<CalibrationInfo> current_calibration() const;
 
   // ---- sessions -----------------------------------------------------------
@@ -105,7 +120,9 @@ class SessionStore {
   // What the session still lacks: `resume` captures exactly these.
   MissingImages missing_images(const std::string& id) const;
   // interrupted or failed -> capturing (an image a failure left unrecorded is
-  // recorded or moved aside first); returns what is still missing.
+  // recorded or moved aside first); returns what is still missing. Every
+  // stored image is checked against its sha256 first: StoreError(Damaged)
+  // naming each one missing or changed.
   SessionInfo resume_session(const std::string& id);
   // capturing -> complete; every planned image must be stored.
   SessionInfo complete_session(const std::string& id);
@@ -113,16 +130,26 @@ class SessionStore {
   SessionInfo fail_session(const std::string& id, const Failure& failure);
   // capturing -> interrupted (the operator cancelled; resume can finish it).
   SessionInfo interrupt_session(const std::string& id);
-  // Newest first; sessions whose session.json cannot be read are left out
-  // (recovery() names them).
+  // Newest first. A session whose session.json cannot be read is listed too,
+  // state kUnreadable with the reason (last, having no creation time); one
+  // whose images are missing or of another size is kDamaged with the reason.
   std::vector<SessionInfo> sessions() const;
+  // As listed; throws only for an invalid id (InvalidId) or no such folder (NotFound).
   SessionInfo session(const std::string& id) const;
   pipeline::SessionManifest session_manifest(const std::string& id) const;
   std::filesystem::path session_folder(const std::string& id) const;
   // Where the pipeline writes the session's maps (inside its folder).
   std::filesystem::path maps_folder(const std::string& id) const;
-  // Refused while the session is `capturing`.
+  // Refused while the session is `capturing`; an unreadable session can be deleted.
   void delete_session(const std::string& id);
+  // Replaces the session's maps folder whole: `write` fills a hidden staging
+  // folder beside it (removed again, whatever `write` throws), which is then
+  // renamed into place. Write failures become StoreError (DiskFull, Io).
+  void replace_maps(const std::string& id,
+                    const std::function<void(const std::filesystem::path& staging,
+                                             const DurableWriter& disk)>& write);
+  // The writer every file of the state directory goes through (the lamp ledger's too).
+  const DurableWriter& disk() const { return disk_; }
 
   // Bytes a session of `frame` size is estimated to need (its images, the
   // calibration images if they must be copied, the maps, the margin).
@@ -135,8 +162,27 @@ class SessionStore {
   std::filesystem::path sessions_dir() const;
   std::filesystem::path existing_folder(const std::filesystem::path& parent, const std::string& id,
                                         const char* kind) const;
-  std::unique_ptr<store_detail::FolderRecord> load_calibration(const std::string& id) const;
-  std::unique_ptr<store_detail::FolderRecord> load_session(const std::string& id) const;
+  using Record = std::unique_ptr<store_detail::FolderRecord>;
+  using Loader = std::function<Record(const std::filesystem::path&)>;
+  // Runs `operation` under the lock, after writing what an earlier full disk
+  // left unsaved; a StoreError leaves it with paths relative to the state dir.
+  void locked(const std::function<void()>& operation) const;
+  std::string relative(const std::string& message) const;
+  // The record of `folder`: the one held unsaved, else read from disk.
+  Record load_record(const std::filesystem::path& folder, const Loader& load) const;
+  Record load_calibration(const std::string& id) const;
+  Record load_session(const std::string& id) const;
+  // Saves what happened (an image stored, a job's end): held in memory when
+  // the disk is full, and rethrown.
+  void save_fact(const store_detail::FolderRecord& record) const;
+  // Saves a requested change: nothing is held when it fails.
+  void save_change(const store_detail::FolderRecord& record) const;
+  void write_unsaved() const;
+  // Without taking the lock (the caller holds it).
+  CalibrationInfo calibration_of(const store_detail::ScannedFolder& folder) const;
+  CalibrationInfo calibration_locked(const std::string& id) const;
+  SessionInfo session_of(const store_detail::ScannedFolder& folder) const;
+  SessionInfo session_locked(const std::string& id) const;
   std::string unique_id(const std::filesystem::path& parent, const std::string& name,
                         std::chrono::system_clock::time_point when) const;
   std::optional<std::string> current_calibration_id() const;
@@ -144,9 +190,12 @@ class SessionStore {
 
   std::filesystem::path state_dir_;
   StoreOptions options_;
+  DurableWriter disk_;
   int lock_fd_;
   RecoveryReport recovery_;
   mutable std::mutex mutex_;
+  // Guarded by mutex_: records whose manifest could not be written yet, by folder.
+  mutable std::map<std::filesystem::path, Record> unsaved_;
 };
 
 }  // namespace horizon::daemon

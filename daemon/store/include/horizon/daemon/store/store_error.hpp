@@ -19,7 +19,8 @@ enum class StoreErrorCode {
   Incomplete,       // completing a session or calibration that lacks images
   NoCalibration,    // no calibration set to link into a new session
   DiskFull,         // not enough free space for what is about to be captured
-  Unreadable,       // a manifest on disk cannot be read, or an image no longer matches it
+  Unreadable,       // a manifest on disk cannot be read
+  Damaged,          // a stored image is missing or no longer holds the bytes its manifest records
   InvalidManifest,  // what would be written is not a valid manifest (a caller's mistake)
   StateDirBusy,     // another horizond uses the state directory
   Io,               // the file system refused (permissions, I/O error)

@@ -14,17 +14,6 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-// sha256 of the captured images (dark and targets) of a session folder.
-std::map<std::string, std::string> captured_hashes(const std::filesystem::path& folder) {
-  std::map<std::string, std::string> hashes;
-  for (const auto& [file, hash] : file_hashes(folder)) {
-    if (file == "dark.png" || file.starts_with("target/")) {
-      hashes[file] = hash;
-    }
-  }
-  return hashes;
-}
-
 TEST_F(SequencerTest, CancelSwitchesTheLitLampOffAtOnceAndResumeFinishes) {
   start();
   calibrate();

@@ -26,6 +26,16 @@ void HookedCamera::set_hook(std::function<void(int)> hook) {
   captures_ = 0;
 }
 
+std::map<std::string, std::string> captured_hashes(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> hashes;
+  for (const auto& [file, hash] : file_hashes(folder)) {
+    if (file == "dark.png" || file.starts_with("target/")) {
+      hashes[file] = hash;
+    }
+  }
+  return hashes;
+}
+
 SequencerTest::SequencerTest() : button_(std::nullopt) {
   rig_ = drivers::default_sim_rig_config();
   overrides_.size = cv::Size(160, 120);
@@ -44,8 +54,11 @@ SequencerTest::SequencerTest() : button_(std::nullopt) {
   camera_->configure({rig_.camera.exposure_us, rig_.camera.gain, 0, 0, ""});
   guard_ =
       std::make_unique<drivers::LampGuard>(std::move(relays), drivers::lamp_guard_settings(rig_));
-  store_ = SessionStore::open(dir_.path() / "state");
-  ledger_ = std::make_unique<LampLedger>(dir_.path() / "lamps.json", kLamps);
+  StoreOptions options;
+  options.file_writer = writer_;
+  store_ = SessionStore::open(dir_.path() / "state", options);
+  ledger_ = std::make_unique<LampLedger>(dir_.path() / "state" / "lamps.json", kLamps,
+                                         LampLedgerParams{}, writer_);
   prompts_ = std::make_unique<OperatorPrompts>(events_, &button_);
   button_.answer_every_prompt(true);
 }

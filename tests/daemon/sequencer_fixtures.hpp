@@ -46,6 +46,9 @@ class HookedCamera final : public drivers::Camera {
 
 inline constexpr std::uint64_t kSeed = 11;
 
+// sha256 of the captured images (dark and targets) of a session folder.
+std::map<std::string, std::string> captured_hashes(const std::filesystem::path& folder);
+
 using horizon::testing::ScratchDir;
 
 class SequencerTest : public ::testing::Test {
@@ -83,6 +86,8 @@ class SequencerTest : public ::testing::Test {
   std::unique_ptr<HookedCamera> camera_;
   std::unique_ptr<drivers::LampGuard> guard_;
   ScratchDir dir_{"horizon-sequencer-test", ScratchDir::Medium::memory_if_available};
+  // Every write of the store and the ledger goes through it: a test can fill the disk.
+  std::shared_ptr<FakeFileWriter> writer_ = std::make_shared<FakeFileWriter>();
   std::unique_ptr<SessionStore> store_;
   std::unique_ptr<LampLedger> ledger_;
   EventBus events_{4096};

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "horizon/daemon/store/store_error.hpp"
+#include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 
@@ -24,10 +25,69 @@ std::error_code FakeHardLinker::hard_link(const fs::path& existing, const fs::pa
   return {errno, std::generic_category()};
 }
 
+void FakeFileWriter::write_atomically(const fs::path& file,
+                                      std::span<const unsigned char> bytes) const {
+  std::function<void(const fs::path&)> hook;
+  {
+    const std::lock_guard lock(mutex_);
+    if (!full_ && fills_at_ && fills_at_(file))
+      full_ = true;
+    if (full_)
+      throw std::system_error(ENOSPC, std::generic_category(), "cannot write " + file.string());
+    hook = hook_;
+  }
+  if (hook)
+    hook(file);
+  pipeline::write_file_atomically(file, bytes);
+  const std::lock_guard lock(mutex_);
+  written_.push_back(file);
+}
+
+void FakeFileWriter::fill_at(std::function<bool(const fs::path&)> fills_at) {
+  const std::lock_guard lock(mutex_);
+  fills_at_ = std::move(fills_at);
+}
+
+void FakeFileWriter::fill_now() {
+  const std::lock_guard lock(mutex_);
+  full_ = true;
+}
+
+void FakeFileWriter::free_space() {
+  const std::lock_guard lock(mutex_);
+  full_ = false;
+  fills_at_ = {};
+}
+
+bool FakeFileWriter::full() const {
+  const std::lock_guard lock(mutex_);
+  return full_;
+}
+
+void FakeFileWriter::set_hook(std::function<void(const fs::path&)> hook) {
+  const std::lock_guard lock(mutex_);
+  hook_ = std::move(hook);
+}
+
+std::vector<fs::path> FakeFileWriter::written() const {
+  const std::lock_guard lock(mutex_);
+  return written_;
+}
+
+std::function<bool(const fs::path&)> file_named(const std::string& name) {
+  return [name](const fs::path& file) {
+    for (const auto& part : file)
+      if (part == name)
+        return true;
+    return false;
+  };
+}
+
 StoreOptions Fakes::options() {
   StoreOptions options;
   options.free_space = space;
   options.hard_linker = links;
+  options.file_writer = writer;
   options.clock = [this] { return now; };
   return options;
 }

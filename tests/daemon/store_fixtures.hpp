@@ -9,7 +9,9 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -49,9 +51,40 @@ class FakeHardLinker final : public HardLinker {
   mutable int calls = 0;
 };
 
+// pipeline::write_file_atomically for real, unless the disk is "full": then
+// every write fails with ENOSPC, as the real one does, before it creates
+// anything. The disk fills up at the first write whose file `fills_at`
+// accepts, and stays full until free_space(). A hook runs before every
+// write too (on the writing thread), so a test can hold a write: a slow disk.
+class FakeFileWriter final : public FileWriter {
+ public:
+  using FileWriter::write_atomically;
+  void write_atomically(const std::filesystem::path& file,
+                        std::span<const unsigned char> bytes) const override;
+
+  void fill_at(std::function<bool(const std::filesystem::path&)> fills_at);
+  void fill_now();
+  void free_space();
+  bool full() const;
+  void set_hook(std::function<void(const std::filesystem::path&)> hook);
+  // The files written (not refused), in order.
+  std::vector<std::filesystem::path> written() const;
+
+ private:
+  mutable std::mutex mutex_;
+  mutable bool full_ = false;
+  std::function<bool(const std::filesystem::path&)> fills_at_;
+  std::function<void(const std::filesystem::path&)> hook_;
+  mutable std::vector<std::filesystem::path> written_;
+};
+
+// A file named `name` (its last component), or one under a folder so named.
+std::function<bool(const std::filesystem::path&)> file_named(const std::string& name);
+
 struct Fakes {
   std::shared_ptr<FakeFreeSpace> space = std::make_shared<FakeFreeSpace>(1'000'000'000'000);
   std::shared_ptr<FakeHardLinker> links = std::make_shared<FakeHardLinker>();
+  std::shared_ptr<FakeFileWriter> writer = std::make_shared<FakeFileWriter>();
   std::chrono::system_clock::time_point now =
       std::chrono::sys_days{std::chrono::year{2026} / 12 / 14} + std::chrono::hours{10} +
       std::chrono::minutes{31} + std::chrono::seconds{7};

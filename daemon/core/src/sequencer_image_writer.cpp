@@ -36,6 +36,16 @@ void ImageWriter::drain() {
   rethrow_failure();
 }
 
+void ImageWriter::rethrow_if_failed() {
+  const std::lock_guard lock(mutex_);
+  rethrow_failure();
+}
+
+std::optional<std::chrono::steady_clock::time_point> ImageWriter::failed_at() {
+  const std::lock_guard lock(mutex_);
+  return failure_ ? std::optional(failed_at_) : std::nullopt;
+}
+
 void ImageWriter::run(std::stop_token stop) {
   std::unique_lock lock(mutex_);
   for (;;) {
@@ -61,6 +71,7 @@ void ImageWriter::run(std::stop_token stop) {
     writing_ = false;
     if (failed && !failure_) {
       failure_ = failed;
+      failed_at_ = std::chrono::steady_clock::now();
     }
     changed_.notify_all();
   }

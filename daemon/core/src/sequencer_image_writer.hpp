@@ -9,11 +9,13 @@
 // after a failed image is recorded) and the failure is rethrown by the next
 // submit() or by drain(), so the job ends with the store's code.
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <stop_token>
 #include <thread>
 
@@ -31,6 +33,10 @@ class ImageWriter {
   void submit(std::function<void()> write);
   // Waits until every queued write is done; rethrows the first failure.
   void drain();
+  // Rethrows the failure of an earlier write, if any, without waiting.
+  void rethrow_if_failed();
+  // When the first write failed (the job's cause when it came first).
+  std::optional<std::chrono::steady_clock::time_point> failed_at();
 
  private:
   void run(std::stop_token stop);
@@ -41,6 +47,7 @@ class ImageWriter {
   std::deque<std::function<void()>> queue_;
   bool writing_ = false;
   std::exception_ptr failure_;
+  std::chrono::steady_clock::time_point failed_at_;
   std::jthread thread_;  // last: it starts once everything above exists
 };
 

@@ -76,6 +76,7 @@ void JobContext::plan_images(int total, double share_of_job) {
 
 CapturedImage JobContext::dark(const std::string& step) {
   lamp_.clear();
+  writer_.rethrow_if_failed();
   report("capturing", step);
   return capture_.dark(stop_);
 }
@@ -83,6 +84,9 @@ CapturedImage JobContext::dark(const std::string& step) {
 CapturedImage JobContext::under_lamp(const std::string& lamp, const CapturedImage& dark,
                                      const std::string& step) {
   lamp_ = lamp;
+  // No lamp goes on once an image could not be stored (a full disk): the job
+  // ends with that write's failure instead.
+  writer_.rethrow_if_failed();
   wait_for_cooling(lamp);
   report("capturing", step);
   return capture_.under_lamp(rig().lamp(lamp), dark, stop_);

@@ -44,6 +44,9 @@ class JobContext {
   void store_image(const ImageSlot& slot, const CapturedImage& image);
   // Waits for every image handed to the store; rethrows a write's failure.
   void drain_writes() { writer_.drain(); }
+  std::optional<std::chrono::steady_clock::time_point> write_failed_at() {
+    return writer_.failed_at();
+  }
   // The pipeline's progress callback: a stage and its fraction of the pipeline.
   void pipeline_progress(const std::string& stage, double fraction);
   void warn(const std::string& message) { impl_.warn(message); }

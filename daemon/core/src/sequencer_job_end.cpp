@@ -27,6 +27,7 @@ nlohmann::json failure_json(const std::optional<Failure>& failure) {
 struct JobEnding {
   std::optional<Failure> failure;
   nlohmann::json checks = nlohmann::json::object();
+  std::chrono::steady_clock::time_point when;  // the failure was caught
 };
 
 template <typename Job>
@@ -34,6 +35,7 @@ JobEnding run_catching(Job&& job) {
   JobEnding ending;
   try {
     job();
+    return ending;
   } catch (const CaptureFault& fault) {
     ending.failure = Failure{fault.code(), fault.what()};
   } catch (const JobFailure& failure) {
@@ -46,6 +48,7 @@ JobEnding run_catching(Job&& job) {
   } catch (...) {
     ending.failure = Failure{"internal", "the sequencer failed with an unknown exception"};
   }
+  ending.when = std::chrono::steady_clock::now();
   return ending;
 }
 
@@ -84,9 +87,11 @@ void SequencerCore::run_job(const QueuedJob& job) {
   });
   all_lamps_off(parts.guard);
   // The images taken before a failure or a cancel are recorded before the
-  // session is marked; a failed write is the job's failure if it had none.
+  // session is marked; a failed write is the job's failure if it had none,
+  // or if it came first (a full disk fails the image, then the lamp ledger).
   const JobEnding writes = run_catching([&] { context.drain_writes(); });
-  if (!ending.failure) {
+  const auto write_failed_at = context.write_failed_at();
+  if (!ending.failure || (write_failed_at && *write_failed_at < ending.when)) {
     ending = writes;
   }
   if (ending.failure && job.stop.stop_requested()) {

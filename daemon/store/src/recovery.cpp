@@ -72,7 +72,7 @@ void recover_record(std::unique_ptr<FolderRecord> record, const std::string& lab
 void recover_folder(const fs::path& folder, const std::string& label, const Loader& load,
                     const DurableWriter& disk, Recovery& recovery) {
   remove_leftover_temporaries(folder, label, recovery.report);
-  finish_replacement(folder / kMapsFolder, label + "/" + kMapsFolder, recovery.report);
+  finish_replacement(folder / kMapsFolder, label, recovery.report);
   std::unique_ptr<FolderRecord> record;
   try {
     record = load(folder);

@@ -129,6 +129,29 @@ TEST(ClientEndpoint, AnApiErrorIsTheDaemonsMessage) {
   }
 }
 
+TEST(ClientSessions, AnUnreadableSessionIsListedAndTheExitStatusSaysSo) {
+  fakes::FakeDaemon fake;
+  fake.sessions = nlohmann::json::parse(R"([
+    {"id": "2026-12-15T020000-fine", "state": "complete", "created": "2026-12-15T02:00:00Z"},
+    {"id": "2026-12-15T010000-bad", "state": "unreadable", "created": null,
+     "problem": "sessions/2026-12-15T010000-bad/session.json cannot be read"}
+  ])");
+  DaemonClient daemon(Endpoint{fake.url(), ""});
+  for (const bool as_json : {false, true}) {
+    std::ostringstream out, errors;
+    EXPECT_EQ(run_sessions(daemon, as_json, out, errors), kExitRecordsDamaged);
+    EXPECT_THAT(out.str(), HasSubstr("2026-12-15T010000-bad"));
+    EXPECT_THAT(out.str(), HasSubstr("2026-12-15T020000-fine"));
+    EXPECT_EQ(errors.str(),
+              "horizon: 1 unreadable (see NOTE): restore their files from a backup, or delete "
+              "them with DELETE /sessions/ID\n");
+  }
+  fake.sessions.erase(1);
+  std::ostringstream out, errors;
+  EXPECT_EQ(run_sessions(daemon, false, out, errors), 0) << errors.str();
+  EXPECT_EQ(errors.str(), "");
+}
+
 TEST(ClientCancel, CancelWhenNothingRunsIsNotAnError) {
   fakes::FakeDaemon fake;
   fake.on_cancel = [](fakes::FakeDaemon&, const httplib::Request&, httplib::Response& reply) {

@@ -147,6 +147,11 @@ void FakeDaemon::add_routes() {
     std::lock_guard lock(mutex_);
     response.set_content(status.dump(), "application/json");
   });
+  server_.Get("/sessions", [this](const httplib::Request& request, httplib::Response& response) {
+    record(request);
+    std::lock_guard lock(mutex_);
+    response.set_content(json{{"sessions", sessions}}.dump(), "application/json");
+  });
   server_.Get(R"(/sessions/([^/]+))",
               [this](const httplib::Request& request, httplib::Response& response) {
                 record(request);

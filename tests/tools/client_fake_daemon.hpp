@@ -51,7 +51,8 @@ class FakeDaemon {
   Script on_start;
   Script on_continue;
   Script on_cancel;
-  nlohmann::json status = {{"state", "idle"}};  // set before the client runs, or:
+  nlohmann::json status = {{"state", "idle"}};        // set before the client runs, or:
+  nlohmann::json sessions = nlohmann::json::array();  // GET /sessions (set before it runs)
   void set_status(nlohmann::json value);
   std::string job_id = "2026-12-15T010203-small-objects";
 

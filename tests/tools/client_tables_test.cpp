@@ -81,6 +81,24 @@ TEST(ClientSessionsTable, ListsEachSessionWithItsStateAndWhatWentWrong) {
   EXPECT_THAT(format_sessions(json::array()), HasSubstr("no sessions yet"));
 }
 
+TEST(ClientSessionsTable, AnUnreadableOrDamagedSessionShowsWhatIsWrong) {
+  const json sessions = json::parse(R"([
+    {"id": "2026-12-15T020000-lost", "state": "damaged", "recorded_state": "complete",
+     "created": "2026-12-15T02:00:00Z", "problem": "target/NE.png is missing"},
+    {"id": "2026-12-15T010000-bad", "state": "unreadable", "created": null,
+     "problem": "sessions/2026-12-15T010000-bad/session.json cannot be read:\nsession.json: not JSON"}
+  ])");
+  const std::string table = format_sessions(sessions);
+  EXPECT_THAT(table, HasSubstr("2026-12-15T020000-lost  damaged"));
+  EXPECT_THAT(table, HasSubstr("target/NE.png is missing (was complete)"));
+  EXPECT_THAT(table, HasSubstr("2026-12-15T010000-bad   unreadable"));
+  EXPECT_THAT(table, HasSubstr("session.json cannot be read:; session.json: not JSON\n"));
+  EXPECT_EQ(troubled_sessions_summary(sessions),
+            "1 unreadable, 1 damaged (see NOTE): restore their files from a backup, or delete "
+            "them with DELETE /sessions/ID");
+  EXPECT_EQ(troubled_sessions_summary(json::array()), "");
+}
+
 TEST(ClientSse, EventsSplitAnywhereComeOutWholeWithIdsAndJson) {
   const std::string wire =
       ": keep-alive\n\nid: 4\nevent: progress\ndata: {\"step\": \"dark frame\"}\n\n"

@@ -88,8 +88,10 @@ void add_client_commands(CLI::App& app, Action& run) {
                     true, [](client::DaemonClient& daemon, bool as_json) {
                       return client::run_status(daemon, as_json, std::cout, std::cerr);
                     });
-  add_query_command(app, run, "sessions", "List horizond's sessions, newest first", true,
-                    [](client::DaemonClient& daemon, bool as_json) {
+  add_query_command(app, run, "sessions",
+                    "List horizond's sessions, newest first (exit status 2 when one is "
+                    "unreadable or damaged)",
+                    true, [](client::DaemonClient& daemon, bool as_json) {
                       return client::run_sessions(daemon, as_json, std::cout, std::cerr);
                     });
 }

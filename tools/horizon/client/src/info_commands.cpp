@@ -15,7 +15,23 @@ const json& session_list(const json& reply) {
   return reply;
 }
 
+// On one line: an unreadable manifest's reason lists one problem per line.
+std::string one_line(std::string text) {
+  for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at))
+    text.replace(at, 1, "; ");
+  return text;
+}
+
+bool is_troubled(const json& session) {
+  const std::string state = string_field(session, "state");
+  return state == "unreadable" || state == "damaged";
+}
+
 std::string note_of(const json& session) {
+  if (is_troubled(session)) {
+    const std::string was = string_field(session, "recorded_state");
+    return one_line(string_field(session, "problem")) + (was.empty() ? "" : " (was " + was + ")");
+  }
   const json failure =
       session.is_object() && session.contains("failure") ? session["failure"] : json();
   std::string note = string_field(failure, "message");
@@ -62,10 +78,41 @@ int run_status(DaemonClient& daemon, bool as_json, std::ostream& out, std::ostre
   }
 }
 
+std::string troubled_sessions_summary(const json& reply) {
+  const json& sessions = session_list(reply);
+  int unreadable = 0;
+  int damaged = 0;
+  for (const json& session : sessions.is_array() ? sessions : json::array()) {
+    unreadable += string_field(session, "state") == "unreadable" ? 1 : 0;
+    damaged += string_field(session, "state") == "damaged" ? 1 : 0;
+  }
+  if (unreadable + damaged == 0) {
+    return "";
+  }
+  std::string counts;
+  if (unreadable > 0) {
+    counts = std::to_string(unreadable) + " unreadable";
+  }
+  if (damaged > 0) {
+    counts += (counts.empty() ? "" : ", ") + std::to_string(damaged) + " damaged";
+  }
+  return counts +
+         " (see NOTE): restore their files from a backup, or delete them with "
+         "DELETE /sessions/ID";
+}
+
 int run_sessions(DaemonClient& daemon, bool as_json, std::ostream& out, std::ostream& errors) {
   try {
     const json sessions = daemon.get("/sessions");
     out << (as_json ? sessions.dump(2) + "\n" : format_sessions(sessions));
+    // Listed in full, but not "all is well": like ls or du when they could
+    // not read everything, a script (a nightly backup check) sees it in the
+    // exit status, apart from 1 (the daemon did not answer).
+    const std::string trouble = troubled_sessions_summary(sessions);
+    if (!trouble.empty()) {
+      errors << "horizon: " << trouble << "\n";
+      return kExitRecordsDamaged;
+    }
     return 0;
   } catch (const ClientError& error) {
     errors << "horizon: " << error.what() << "\n";

@@ -1,7 +1,6 @@
 // /sessions: list, start, get, continue, cancel, resume, delete.
 
 #include <filesystem>
-#include <fstream>
 
 #include "routes_internal.hpp"
 
@@ -11,17 +10,20 @@ using nlohmann::json;
 
 namespace {
 
-// session.json as stored (every key, including those the store does not model).
-json manifest_of(const SessionInfo& info) {
-  std::ifstream in(info.folder / "session.json");
-  json manifest = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return manifest.is_discarded() ? json(nullptr) : manifest;
+// session.json as the store has it (every key, including those the store
+// does not model): what is on disk, or newer when a full disk has kept the
+// store from writing it yet. Null when it cannot be read.
+json manifest_of(const RouteContext& context, const SessionInfo& info) {
+  if (info.state == kUnreadable) {
+    return nullptr;
+  }
+  return pipeline::session_manifest_to_json(context.store.session_manifest(info.id));
 }
 
 json session_detail(const RouteContext& context, const std::string& id) {
   const SessionInfo info = context.store.session(id);
   json out = session_json(info);
-  out["manifest"] = manifest_of(info);
+  out["manifest"] = manifest_of(context, info);
   const std::filesystem::path maps = context.store.maps_folder(id);
   out["maps"] = std::filesystem::exists(maps / "maps.json");
   out["preview"] = std::filesystem::exists(maps / "preview.png") ||

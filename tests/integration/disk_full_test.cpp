@@ -62,18 +62,30 @@ void fill_leaving(const fs::path& file, std::uintmax_t leave) {
   ::close(fd);
 }
 
-TEST(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
-  if (::geteuid() != 0) {
-    GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
-  }
-  run_or_fail([&] {
-    BenchDaemon bench;
-    const TmpfsMount tmpfs(bench.rig().state_dir, kTmpfsSize);
-    if (!tmpfs.error().empty()) {
-      GTEST_SKIP() << "cannot mount a tmpfs on " << bench.rig().state_dir << ": " << tmpfs.error();
+// horizond on the sim bench with its state directory on a small tmpfs.
+class DiskFull : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (::geteuid() != 0) {
+      GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
     }
-    bench.use_prepared_calibration();
-    bench.start();
+    bench_ = std::make_unique<BenchDaemon>();
+    tmpfs_ = std::make_unique<TmpfsMount>(bench_->rig().state_dir, kTmpfsSize);
+    if (!tmpfs_->error().empty()) {
+      GTEST_SKIP() << "cannot mount a tmpfs on " << bench_->rig().state_dir << ": "
+                   << tmpfs_->error();
+    }
+    bench_->use_prepared_calibration();
+    bench_->start();
+  }
+
+  std::unique_ptr<BenchDaemon> bench_;
+  std::unique_ptr<TmpfsMount> tmpfs_;  // unmounted before the bench's folder goes
+};
+
+TEST_F(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
+  run_or_fail([&] {
+    BenchDaemon& bench = *bench_;
     const fs::path filler = bench.rig().state_dir / "filler";
 
     fill_leaving(filler, 1 * kMiB);
@@ -107,18 +119,9 @@ TEST(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
 // failed (disk_full), never `capturing`; once space is freed its failure
 // reaches the disk, and resume completes it with only the missing images,
 // the ones stored before unchanged.
-TEST(DiskFull, ASessionOutOfRoomIsNeverLeftCapturingAndResumesOnceSpaceIsFreed) {
-  if (::geteuid() != 0) {
-    GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
-  }
+TEST_F(DiskFull, ASessionOutOfRoomIsNeverLeftCapturingAndResumesOnceSpaceIsFreed) {
   run_or_fail([&] {
-    BenchDaemon bench;
-    const TmpfsMount tmpfs(bench.rig().state_dir, kTmpfsSize);
-    if (!tmpfs.error().empty()) {
-      GTEST_SKIP() << "cannot mount a tmpfs on " << bench.rig().state_dir << ": " << tmpfs.error();
-    }
-    bench.use_prepared_calibration();
-    bench.start();
+    BenchDaemon& bench = *bench_;
     const fs::path filler = bench.rig().state_dir / "filler";
 
     const std::size_t from = bench.events().mark();

@@ -290,22 +290,7 @@ CalibrationInfo calibration_info(const FolderRecord& record) {
   info.details = document.value("details", json::object());
   info.missing = record.missing();
   info.folder = record.folder();
-  const std::vector<std::string> damage = image_damage(record, false);
-  if (!damage.empty()) {
-    info.recorded_state = info.state;
-    info.state = kDamaged;
-    info.problem = joined_problems(damage);
-  }
-  return info;
-}
-
-CalibrationInfo unreadable_calibration_info(const std::string& id, const fs::path& folder,
-                                            const std::string& problem) {
-  CalibrationInfo info;
-  info.id = id;
-  info.state = kUnreadable;
-  info.folder = folder;
-  info.problem = problem;
+  report_damage(record, info);
   return info;
 }
 

@@ -82,6 +82,30 @@ std::vector<std::string> image_damage(const FolderRecord& record, bool verify_ch
 // The problems as one line: "target/N.png is missing; dark.png is 12 bytes, ...".
 std::string joined_problems(const std::vector<std::string>& problems);
 
+// Reports `info` (a SessionInfo or CalibrationInfo of `record`) kDamaged, its
+// manifest's own state kept as recorded_state, when image_damage finds any.
+template <typename Info>
+void report_damage(const FolderRecord& record, Info& info) {
+  const std::vector<std::string> damage = image_damage(record, false);
+  if (damage.empty())
+    return;
+  info.recorded_state = info.state;
+  info.state = kDamaged;
+  info.problem = joined_problems(damage);
+}
+
+// A folder whose manifest cannot be read: its id, where it is and why.
+template <typename Info>
+Info unreadable_info(const std::string& id, const std::filesystem::path& folder,
+                     const std::string& problem) {
+  Info info;
+  info.id = id;
+  info.state = kUnreadable;
+  info.folder = folder;
+  info.problem = problem;
+  return info;
+}
+
 // Newest first, by creation time and then id.
 template <typename Info>
 void sort_newest_first(std::vector<Info>& infos) {
@@ -101,9 +125,7 @@ std::unique_ptr<FolderRecord> new_session_record(const std::filesystem::path& fo
 // session whose images are damaged (image_damage, without checksums) is
 // reported kDamaged with the reason.
 SessionInfo session_info(const FolderRecord& record);
-// A session folder whose session.json cannot be read, and why.
-SessionInfo unreadable_session_info(const std::string& id, const std::filesystem::path& folder,
-                                    const std::string& problem);
+
 // Records which calibration set the session's white references come from.
 void set_session_calibration(FolderRecord& record, const nlohmann::json& block);
 pipeline::SessionManifest session_manifest(const FolderRecord& record);
@@ -115,9 +137,7 @@ std::unique_ptr<FolderRecord> new_calibration_record(const std::filesystem::path
                                                      const std::string& created,
                                                      const NewCalibration& plan);
 CalibrationInfo calibration_info(const FolderRecord& record);
-CalibrationInfo unreadable_calibration_info(const std::string& id,
-                                            const std::filesystem::path& folder,
-                                            const std::string& problem);
+
 void set_calibration_checks(FolderRecord& record, const nlohmann::json& checks);
 
 inline constexpr const char* kCalibrationManifestFile = "calibration.json";

@@ -217,22 +217,7 @@ SessionInfo session_info(const FolderRecord& record) {
                    record.folder(),
                    "",
                    ""};
-  const std::vector<std::string> damage = image_damage(record, false);
-  if (!damage.empty()) {
-    info.recorded_state = info.state;
-    info.state = kDamaged;
-    info.problem = joined_problems(damage);
-  }
-  return info;
-}
-
-SessionInfo unreadable_session_info(const std::string& id, const fs::path& folder,
-                                    const std::string& problem) {
-  SessionInfo info;
-  info.id = id;
-  info.state = kUnreadable;
-  info.folder = folder;
-  info.problem = problem;
+  report_damage(record, info);
   return info;
 }
 

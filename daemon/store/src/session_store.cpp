@@ -96,6 +96,8 @@ std::string SessionStore::relative(const std::string& message) const {
   // not be fsynced, renamed, ...), so no absolute path reaches the API.
   std::string text = message;
   const std::string root = state_dir_.string();
+  if (!state_dir_.is_absolute() || root.size() < 2)
+    return text;  // relative already (and too short to find without hitting words)
   for (const std::string& prefix : {root + "/", root}) {
     const std::string replacement = prefix == root ? "the state directory" : "";
     for (std::size_t at = text.find(prefix); at != std::string::npos;
@@ -244,8 +246,8 @@ CalibrationInfo SessionStore::fail_calibration(const std::string& id, const Fail
 
 CalibrationInfo SessionStore::calibration_of(const ScannedFolder& folder) const {
   if (!folder.record)
-    return with_current(unreadable_calibration_info(folder.id, calibrations_dir() / folder.id,
-                                                    relative(folder.problem)));
+    return with_current(unreadable_info<CalibrationInfo>(folder.id, calibrations_dir() / folder.id,
+                                                         relative(folder.problem)));
   return with_current(calibration_info(*folder.record));
 }
 
@@ -268,17 +270,21 @@ CalibrationInfo SessionStore::calibration(const std::string& id) const {
   return info;
 }
 
-CalibrationInfo SessionStore::calibration_locked(const std::string& id) const {
-  const fs::path folder = existing_folder(calibrations_dir(), id, "calibration");
-  ScannedFolder scanned{id, nullptr, ""};
+ScannedFolder SessionStore::scan_one(const fs::path& folder, const Loader& load) const {
+  ScannedFolder scanned{folder.filename().string(), nullptr, ""};
   try {
-    scanned.record = load_record(folder, &load_calibration_record);
+    scanned.record = load_record(folder, load);
   } catch (const StoreError& error) {
     if (error.code() != StoreErrorCode::Unreadable)
       throw;
     scanned.problem = error.what();
   }
-  return calibration_of(scanned);
+  return scanned;
+}
+
+CalibrationInfo SessionStore::calibration_locked(const std::string& id) const {
+  const fs::path folder = existing_folder(calibrations_dir(), id, "calibration");
+  return calibration_of(scan_one(folder, &load_calibration_record));
 }
 
 void SessionStore::set_current_calibration(const std::string& id) {

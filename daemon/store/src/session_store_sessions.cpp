@@ -221,7 +221,8 @@ SessionInfo SessionStore::interrupt_session(const std::string& id) {
 
 SessionInfo SessionStore::session_of(const ScannedFolder& folder) const {
   if (!folder.record)
-    return unreadable_session_info(folder.id, sessions_dir() / folder.id, relative(folder.problem));
+    return unreadable_info<SessionInfo>(folder.id, sessions_dir() / folder.id,
+                                        relative(folder.problem));
   return session_info(*folder.record);
 }
 
@@ -240,15 +241,7 @@ std::vector<SessionInfo> SessionStore::sessions() const {
 
 SessionInfo SessionStore::session_locked(const std::string& id) const {
   const fs::path folder = existing_folder(sessions_dir(), id, "session");
-  ScannedFolder scanned{id, nullptr, ""};
-  try {
-    scanned.record = load_record(folder, &load_session_record);
-  } catch (const StoreError& error) {
-    if (error.code() != StoreErrorCode::Unreadable)
-      throw;
-    scanned.problem = error.what();
-  }
-  return session_of(scanned);
+  return session_of(scan_one(folder, &load_session_record));
 }
 
 SessionInfo SessionStore::session(const std::string& id) const {

@@ -179,6 +179,8 @@ class SessionStore {
   void save_change(const store_detail::FolderRecord& record) const;
   void write_unsaved() const;
   // Without taking the lock (the caller holds it).
+  store_detail::ScannedFolder scan_one(const std::filesystem::path& folder,
+                                       const Loader& load) const;
   CalibrationInfo calibration_of(const store_detail::ScannedFolder& folder) const;
   CalibrationInfo calibration_locked(const std::string& id) const;
   SessionInfo session_of(const store_detail::ScannedFolder& folder) const;

@@ -159,5 +159,25 @@ TEST_F(SequencerDiskFull, MapsThatCannotBeWrittenLeaveNoStagingFolderAndResumePr
   resume_after_freeing_space(failed, {});
 }
 
+TEST_F(SequencerTest, ACalibrationOutOfRoomFailsDiskFullAndTheCurrentSetStays) {
+  start();
+  const std::string first = calibrate();
+  writer_->fill_at([](const fs::path& file) {
+    return file.parent_path().filename() == "white" && file.filename() == "E.png";
+  });
+  const std::string id = sequencer().start_calibration("no-room");
+  wait_idle();
+  EXPECT_TRUE(all_lamps_off());
+  const CalibrationInfo info = store_->calibration(id);
+  EXPECT_EQ(info.state, kFailed);
+  ASSERT_TRUE(info.failure);
+  EXPECT_EQ(info.failure->code, "disk_full") << info.failure->message;
+  EXPECT_THAT(info.failure->message, HasSubstr("white/E.png of calibration " + id));
+  EXPECT_THAT(info.failure->message, HasSubstr("free some space (delete old sessions), then "
+                                               "calibrate again"));
+  ASSERT_TRUE(store_->current_calibration());
+  EXPECT_EQ(store_->current_calibration()->id, first);
+}
+
 }  // namespace
 }  // namespace horizon::daemon::testing

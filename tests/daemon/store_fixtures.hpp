@@ -58,7 +58,6 @@ class FakeHardLinker final : public HardLinker {
 // write too (on the writing thread), so a test can hold a write: a slow disk.
 class FakeFileWriter final : public FileWriter {
  public:
-  using FileWriter::write_atomically;
   void write_atomically(const std::filesystem::path& file,
                         std::span<const unsigned char> bytes) const override;
 

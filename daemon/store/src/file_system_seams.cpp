@@ -35,18 +35,12 @@ class SystemHardLinker final : public HardLinker {
 
 class SystemFileWriter final : public FileWriter {
  public:
-  using FileWriter::write_atomically;
   void write_atomically(const fs::path& file, std::span<const unsigned char> bytes) const override {
     pipeline::write_file_atomically(file, bytes);
   }
 };
 
 }  // namespace
-
-void FileWriter::write_atomically(const fs::path& file, std::string_view text) const {
-  const auto* data = reinterpret_cast<const unsigned char*>(text.data());
-  write_atomically(file, std::span<const unsigned char>(data, text.size()));
-}
 
 std::shared_ptr<const FreeSpaceProbe> system_free_space() {
   return std::make_shared<SystemFreeSpace>();

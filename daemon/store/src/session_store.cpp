@@ -155,9 +155,8 @@ fs::path SessionStore::existing_folder(const fs::path& parent, const std::string
   const fs::path folder = parent / id;
   std::error_code error;
   if (!fs::is_directory(fs::symlink_status(folder, error)))
-    throw StoreError(StoreErrorCode::NotFound, std::string("there is no ") + kind + " \"" + id +
-                                                   "\" (see GET /" + kind +
-                                                   "s for those there are)");
+    throw StoreError(StoreErrorCode::NotFound,
+                     std::string("there is no ") + kind + " \"" + id + "\" in the state directory");
   return folder;
 }
 

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <memory>
 #include <span>
-#include <string_view>
 #include <system_error>
 
 namespace horizon::daemon {
@@ -38,7 +37,6 @@ class FileWriter {
   // (ENOSPC when the disk is full) and leaves `file` as it was.
   virtual void write_atomically(const std::filesystem::path& file,
                                 std::span<const unsigned char> bytes) const = 0;
-  void write_atomically(const std::filesystem::path& file, std::string_view text) const;
 };
 
 // The real ones: std::filesystem::space(...).available, link(2) and

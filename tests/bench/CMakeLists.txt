@@ -10,6 +10,10 @@ foreach(source ${HORIZON_BENCH_SOURCES})
   if(TARGET horizon_sim)
     target_link_libraries(${bench_name} PRIVATE horizon_sim)
   endif()
+  # The daemon's session store alone.
+  if(bench_name STREQUAL "store_listing_bench")
+    target_link_libraries(${bench_name} PRIVATE horizon_daemon_store)
+  endif()
   # The daemon's capture chain (sequencer, store) on the sim bench.
   if(bench_name STREQUAL "capture_bench")
     target_link_libraries(${bench_name} PRIVATE horizon_daemon_core horizon_daemon_store

@@ -132,6 +132,11 @@ void SessionStore::save_change(const FolderRecord& record) const {
 
 void SessionStore::write_unsaved() const {
   for (auto held = unsaved_.begin(); held != unsaved_.end();) {
+    std::error_code error;
+    if (!fs::is_directory(held->first, error)) {
+      held = unsaved_.erase(held);  // removed by hand meanwhile: nothing left to write into
+      continue;
+    }
     try {
       held->second->save(disk_);
       held = unsaved_.erase(held);

@@ -52,13 +52,23 @@ std::uintmax_t free_bytes(const fs::path& folder) {
   return static_cast<std::uintmax_t>(stats.f_bavail) * stats.f_frsize;
 }
 
-// Takes all the free space of the file system but `leave` bytes.
+// Takes all the free space of the file system but `leave` bytes. The daemon
+// may be writing meanwhile (an image), so what is free is read again and
+// the file grown again until a growth fits.
 void fill_leaving(const fs::path& file, std::uintmax_t leave) {
-  const std::uintmax_t available = free_bytes(file.parent_path());
   const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   ASSERT_GE(fd, 0) << std::strerror(errno);
-  const auto size = static_cast<off_t>(available > leave ? available - leave : 0);
-  EXPECT_EQ(::posix_fallocate(fd, 0, size), 0);
+  off_t size = 0;
+  int result = ENOSPC;
+  for (int attempt = 0; attempt < 50 && result == ENOSPC; ++attempt) {
+    const std::uintmax_t available = free_bytes(file.parent_path());
+    const auto growth = static_cast<off_t>(available > leave ? available - leave : 0);
+    result = growth > 0 ? ::posix_fallocate(fd, size, growth) : 0;
+    if (result == 0) {
+      size += growth;
+    }
+  }
+  EXPECT_EQ(result, 0) << std::strerror(result);
   ::close(fd);
 }
 

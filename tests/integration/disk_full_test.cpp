@@ -4,6 +4,7 @@
 // not on disk. Mounting needs root; elsewhere the test skips, saying so.
 
 #include <fcntl.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <sys/statvfs.h>
@@ -51,28 +52,50 @@ std::uintmax_t free_bytes(const fs::path& folder) {
   return static_cast<std::uintmax_t>(stats.f_bavail) * stats.f_frsize;
 }
 
-// Takes all the free space of the file system but `leave` bytes.
+// Takes all the free space of the file system but `leave` bytes. The daemon
+// may be writing meanwhile (an image), so what is free is read again and
+// the file grown again until a growth fits.
 void fill_leaving(const fs::path& file, std::uintmax_t leave) {
-  const std::uintmax_t available = free_bytes(file.parent_path());
   const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   ASSERT_GE(fd, 0) << std::strerror(errno);
-  const auto size = static_cast<off_t>(available > leave ? available - leave : 0);
-  EXPECT_EQ(::posix_fallocate(fd, 0, size), 0);
+  off_t size = 0;
+  int result = ENOSPC;
+  for (int attempt = 0; attempt < 50 && result == ENOSPC; ++attempt) {
+    const std::uintmax_t available = free_bytes(file.parent_path());
+    const auto growth = static_cast<off_t>(available > leave ? available - leave : 0);
+    result = growth > 0 ? ::posix_fallocate(fd, size, growth) : 0;
+    if (result == 0) {
+      size += growth;
+    }
+  }
+  EXPECT_EQ(result, 0) << std::strerror(result);
   ::close(fd);
 }
 
-TEST(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
-  if (::geteuid() != 0) {
-    GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
-  }
-  run_or_fail([&] {
-    BenchDaemon bench;
-    const TmpfsMount tmpfs(bench.rig().state_dir, kTmpfsSize);
-    if (!tmpfs.error().empty()) {
-      GTEST_SKIP() << "cannot mount a tmpfs on " << bench.rig().state_dir << ": " << tmpfs.error();
+// horizond on the sim bench with its state directory on a small tmpfs.
+class DiskFull : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (::geteuid() != 0) {
+      GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
     }
-    bench.use_prepared_calibration();
-    bench.start();
+    bench_ = std::make_unique<BenchDaemon>();
+    tmpfs_ = std::make_unique<TmpfsMount>(bench_->rig().state_dir, kTmpfsSize);
+    if (!tmpfs_->error().empty()) {
+      GTEST_SKIP() << "cannot mount a tmpfs on " << bench_->rig().state_dir << ": "
+                   << tmpfs_->error();
+    }
+    bench_->use_prepared_calibration();
+    bench_->start();
+  }
+
+  std::unique_ptr<BenchDaemon> bench_;
+  std::unique_ptr<TmpfsMount> tmpfs_;  // unmounted before the bench's folder goes
+};
+
+TEST_F(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
+  run_or_fail([&] {
+    BenchDaemon& bench = *bench_;
     const fs::path filler = bench.rig().state_dir / "filler";
 
     fill_leaving(filler, 1 * kMiB);
@@ -97,6 +120,67 @@ TEST(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
     EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");
     const Reply session = bench.api().get("/sessions/" + id);
     EXPECT_EQ(session.json.value("state", ""), "failed") << session.body;
+    EXPECT_EQ(bench.stop(), 0) << bench.daemon().output();
+  });
+}
+
+// Issue 14, defect 3: the disk fills up mid-capture with room for nothing,
+// not even session.json's rewrite. The session must still be reported
+// failed (disk_full), never `capturing`; once space is freed its failure
+// reaches the disk, and resume completes it with only the missing images,
+// the ones stored before unchanged.
+TEST_F(DiskFull, ASessionOutOfRoomIsNeverLeftCapturingAndResumesOnceSpaceIsFreed) {
+  run_or_fail([&] {
+    BenchDaemon& bench = *bench_;
+    const fs::path filler = bench.rig().state_dir / "filler";
+
+    const std::size_t from = bench.events().mark();
+    const std::string id = start_capture(bench.api(), "no-room-at-all");
+    std::size_t cursor = from;
+    EXPECT_EQ(answer_next_prompt(bench.api(), bench.events(), cursor), "place_target");
+    wait_progress_at_lamp(bench.events(), id, "E", from);
+    fill_leaving(filler, 0);
+    const nlohmann::json done = wait_job_done(bench.events(), id, from);
+    const nlohmann::json failure = done.value("failure", nlohmann::json::object());
+    EXPECT_EQ(done.value("state", ""), "failed") << done;
+    EXPECT_EQ(failure.value("code", ""), "disk_full") << done;
+    EXPECT_THAT(failure.value("message", ""), ::testing::HasSubstr("horizon resume " + id));
+    EXPECT_THAT(failure.value("message", ""),
+                ::testing::Not(::testing::HasSubstr(bench.rig().state_dir.string())));
+    wait_idle_after(bench.api(), id);
+    EXPECT_EQ(relay_state(bench.rig().relay_state), std::vector<bool>(8, false));
+    EXPECT_EQ(sim_relays(bench.api()).contacts, std::vector<bool>(8, false));
+
+    // What the API says, although session.json could not be rewritten.
+    const Reply failed = bench.api().get("/sessions/" + id);
+    EXPECT_EQ(failed.json.value("state", ""), "failed") << failed.body;
+    EXPECT_EQ(read_manifest(bench.session(id)).value("state", ""), "capturing");
+
+    fs::remove(filler);
+    bench.api().get("/sessions");  // the store writes what it held at its next call
+    EXPECT_EQ(read_manifest(bench.session(id)).value("state", ""), "failed");
+    EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");
+    const std::map<std::string, std::string> stored = target_checksums(bench.session(id));
+    EXPECT_LT(stored.size(), 8U);
+
+    const double resumed_at = steady_ms();
+    const std::size_t again = bench.events().mark();
+    resume_session(bench.api(), id);
+    const JobOutcome outcome = run_job(bench.api(), bench.events(), id, again);
+    EXPECT_EQ(outcome.done.value("state", ""), "complete") << outcome.done;
+    EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");
+    const std::map<std::string, std::string> after = target_checksums(bench.session(id));
+    for (const auto& [lamp, sha256] : stored) {
+      EXPECT_EQ(after.at(lamp), sha256) << "target " << lamp << " changed";
+    }
+    int lamps_switched_on = 0;
+    for (const RelaySwitchLog& entry : sim_relays(bench.api()).log) {
+      lamps_switched_on += entry.on && entry.t_ms >= resumed_at ? 1 : 0;
+    }
+    EXPECT_EQ(lamps_switched_on, static_cast<int>(8 - stored.size())) << "only the missing lamps";
+    EXPECT_FALSE(fs::exists(bench.session(id) / ".maps-staging"));
+    EXPECT_TRUE(fs::exists(bench.session(id) / "maps/maps.json"));
+    EXPECT_EQ(sim_relays(bench.api()).contacts, std::vector<bool>(8, false));
     EXPECT_EQ(bench.stop(), 0) << bench.daemon().output();
   });
 }

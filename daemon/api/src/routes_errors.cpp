@@ -22,6 +22,10 @@ int http_status_of(std::string_view code) {
       {"wrong_state", 409},
       {"image_exists", 409},
       {"no_prompt", 409},
+      {"session_unreadable", 409},
+      {"session_damaged", 409},
+      {"calibration_unreadable", 409},
+      {"calibration_damaged", 409},
       {"disk_full", 507},
       // The HTTP layer's, before any route (http_wire.cpp).
       {"malformed_request", 400},

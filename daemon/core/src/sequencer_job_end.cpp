@@ -27,6 +27,7 @@ nlohmann::json failure_json(const std::optional<Failure>& failure) {
 struct JobEnding {
   std::optional<Failure> failure;
   nlohmann::json checks = nlohmann::json::object();
+  std::chrono::steady_clock::time_point when;  // the failure was caught
 };
 
 template <typename Job>
@@ -34,6 +35,7 @@ JobEnding run_catching(Job&& job) {
   JobEnding ending;
   try {
     job();
+    return ending;
   } catch (const CaptureFault& fault) {
     ending.failure = Failure{fault.code(), fault.what()};
   } catch (const JobFailure& failure) {
@@ -46,7 +48,20 @@ JobEnding run_catching(Job&& job) {
   } catch (...) {
     ending.failure = Failure{"internal", "the sequencer failed with an unknown exception"};
   }
+  ending.when = std::chrono::steady_clock::now();
   return ending;
+}
+
+// What the technician does about a full disk, after what could not be written.
+void add_disk_full_advice(Failure& failure, const QueuedJob& job) {
+  if (failure.code != "disk_full") {
+    return;
+  }
+  failure.message += "; free some space (delete old sessions), then ";
+  failure.message += job.kind == JobKind::Calibration
+                         ? std::string("calibrate again")
+                         : "resume the session: horizon resume " + job.id +
+                               " (it captures only the images still missing)";
 }
 
 }  // namespace
@@ -72,9 +87,11 @@ void SequencerCore::run_job(const QueuedJob& job) {
   });
   all_lamps_off(parts.guard);
   // The images taken before a failure or a cancel are recorded before the
-  // session is marked; a failed write is the job's failure if it had none.
+  // session is marked; a failed write is the job's failure if it had none,
+  // or if it came first (a full disk fails the image, then the lamp ledger).
   const JobEnding writes = run_catching([&] { context.drain_writes(); });
-  if (!ending.failure) {
+  const auto write_failed_at = context.write_failed_at();
+  if (!ending.failure || (write_failed_at && *write_failed_at < ending.when)) {
     ending = writes;
   }
   if (ending.failure && job.stop.stop_requested()) {
@@ -83,6 +100,7 @@ void SequencerCore::run_job(const QueuedJob& job) {
   }
   std::string state = kComplete;
   if (ending.failure) {
+    add_disk_full_advice(*ending.failure, job);
     const bool interrupt = ending.failure->code == "cancelled" && job.kind != JobKind::Calibration;
     state = interrupt ? kInterrupted : kFailed;
     try {
@@ -94,6 +112,9 @@ void SequencerCore::run_job(const QueuedJob& job) {
         parts.store.fail_session(job.id, *ending.failure);
       }
     } catch (const std::exception& error) {
+      // The store keeps a record it could not write (a full disk) in memory,
+      // reports it as it is and writes it once there is room: the session is
+      // not left `capturing`.
       spdlog::error("sequencer: could not record the end of {} {}: {}", job_kind_name(job.kind),
                     job.id, error.what());
     }

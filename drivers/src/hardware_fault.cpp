@@ -26,6 +26,8 @@ const char* fault_code_name(FaultCode code) {
       return "lamp_limit";
     case FaultCode::OnTimeExceeded:
       return "on_time_exceeded";
+    case FaultCode::LockedOut:
+      return "locked_out";
     case FaultCode::Unsupported:
       return "unsupported";
     case FaultCode::IoError:

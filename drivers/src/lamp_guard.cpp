@@ -103,6 +103,10 @@ void LampGuard::switch_on(int channel) {
                             ": the relays failed to switch off earlier and the guard is still "
                             "retrying; check the relay board and its cable");
   }
+  if (locked_out_) {
+    throw HardwareFault(FaultCode::LockedOut,
+                        "cannot switch on " + name_of(channel) + ": " + *locked_out_);
+  }
   refuse_if_interlock_open(channel, open);
   if (on_since_[static_cast<std::size_t>(channel)]) {
     return;  // already on: its on-time keeps counting from when it went on
@@ -142,6 +146,29 @@ void LampGuard::all_off() {
 void LampGuard::check() {
   const Lock lock(mutex_);
   throw_pending_fault();
+}
+
+void LampGuard::lock_out(const std::string& reason) {
+  const Lock lock(mutex_);
+  if (!locked_out_) {
+    locked_out_ = reason;
+  }
+  if (count_on() > 0) {
+    trip(FaultCode::LockedOut,
+         reason + " while " + names_on() + " on: the lamp guard switched every lamp off",
+         "locked out");
+    return;
+  }
+  try {
+    switch_all_off("locked out");  // for a lamp the guard does not know of
+  } catch (const std::exception&) {
+    // Logged by switch_all_off; no lamp is on as far as the guard knows.
+  }
+}
+
+std::optional<std::string> LampGuard::locked_out() const {
+  const Lock lock(mutex_);
+  return locked_out_;
 }
 
 std::vector<int> LampGuard::channels_on() const {

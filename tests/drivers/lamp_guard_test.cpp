@@ -296,6 +296,41 @@ TEST_F(LampGuardTest, RefusesALampWhileTheInterlockIsOpen) {
   EXPECT_NO_THROW(guard.switch_on(0));
 }
 
+// ---- lock-out (horizond's lamp guardian gone) -------------------------------
+
+TEST_F(LampGuardTest, ALockOutSwitchesTheLampOffAtOnceAndFailsItsJob) {
+  LampGuard guard(bank(), settings());
+  guard.switch_on(3);
+  const steady_clock::time_point locked = steady_clock::now();
+  guard.lock_out("the lamp guardian is gone");
+  // At once, on the caller's thread: no timer, no poll.
+  const std::optional<sim::RelaySwitch> off = first_switch(sim_->log(), 3, false, locked);
+  ASSERT_TRUE(off);
+  EXPECT_EQ(sim_->contacts(), all_off_state());
+  EXPECT_TRUE(guard.channels_on().empty());
+  // The job that lit it learns at its next call, with the reason.
+  const HardwareFault fault = fault_of([&] { guard.switch_off(3); });
+  EXPECT_EQ(fault.code(), FaultCode::LockedOut);
+  EXPECT_THAT(fault.what(), HasSubstr("the lamp guardian is gone while lamp SE (channel 3) is on"));
+  EXPECT_EQ(guard.switch_log().back().reason, "locked out");
+}
+
+TEST_F(LampGuardTest, ALockOutRefusesEveryLampForGood) {
+  LampGuard guard(bank(), settings());
+  guard.lock_out("the lamp guardian is gone");
+  guard.lock_out("a later reason");
+  EXPECT_EQ(guard.locked_out(), "the lamp guardian is gone") << "the first reason stays";
+  EXPECT_NO_THROW(guard.check()) << "no lamp was on: nothing to fail";
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const HardwareFault fault = fault_of([&] { guard.switch_on(0); });
+    EXPECT_EQ(fault.code(), FaultCode::LockedOut);
+    EXPECT_THAT(fault.what(),
+                HasSubstr("cannot switch on lamp N (channel 0): the lamp guardian is gone"));
+  }
+  EXPECT_FALSE(first_switch(sim_->log(), 0, true));
+  EXPECT_STREQ(fault_code_name(FaultCode::LockedOut), "locked_out");
+}
+
 TEST_F(LampGuardTest, AnInterlockThatCannotBeReadCountsAsOpen) {
   InterlockSource broken = []() -> std::optional<bool> {
     throw HardwareFault(FaultCode::DeviceGone, "gpiochip0 line 27 vanished");

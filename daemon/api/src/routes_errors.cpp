@@ -10,12 +10,25 @@ int http_status_of(std::string_view code) {
   // The one table of docs/api.md's "Errors"; a code missing here is a 500, so
   // a new code shows up in the tests rather than as a wrong 4xx.
   static const std::map<std::string_view, int> statuses = {
-      {"malformed_json", 400}, {"invalid_id", 400},       {"invalid_argument", 400},
-      {"unauthorized", 401},   {"foreign_host", 403},     {"not_found", 404},
-      {"busy", 409},           {"no_calibration", 409},   {"calibration_incomplete", 409},
-      {"not_resumable", 409},  {"wrong_state", 409},      {"image_exists", 409},
-      {"no_prompt", 409},      {"length_required", 411},  {"chunked_body_refused", 411},
-      {"body_too_large", 413}, {"too_many_streams", 503}, {"disk_full", 507},
+      {"malformed_json", 400},
+      {"invalid_id", 400},
+      {"invalid_argument", 400},
+      {"unauthorized", 401},
+      {"foreign_host", 403},
+      {"not_found", 404},
+      {"busy", 409},
+      {"no_calibration", 409},
+      {"calibration_incomplete", 409},
+      {"not_resumable", 409},
+      {"wrong_state", 409},
+      {"image_exists", 409},
+      {"no_prompt", 409},
+      {"locked_out", 409},
+      {"length_required", 411},
+      {"chunked_body_refused", 411},
+      {"body_too_large", 413},
+      {"too_many_streams", 503},
+      {"disk_full", 507},
   };
   const auto found = statuses.find(code);
   return found == statuses.end() ? 500 : found->second;

@@ -33,6 +33,9 @@ json lamps_json(const RouteContext& context) {
 ApiReply status(const RouteContext& context) {
   json calibration = current_calibration_json(context.store, context.rig);
   json warnings = json::array();
+  if (const std::optional<std::string> locked_out = context.guard.locked_out()) {
+    warnings.push_back(*locked_out);
+  }
   for (const std::string& warning : context.ledger.warnings()) {
     warnings.push_back(warning);
   }

@@ -37,6 +37,7 @@ bool retryable(FaultCode code) {
 [[noreturn]] void throw_switch_fault(const std::string& what, const HardwareFault& fault) {
   const std::string code = fault.code() == FaultCode::Interlock        ? "interlock_open"
                            : fault.code() == FaultCode::OnTimeExceeded ? "lamp_on_too_long"
+                           : fault.code() == FaultCode::LockedOut      ? "locked_out"
                                                                        : "relay_fault";
   throw CaptureFault(code, "could not switch " + what + ": " + fault.what());
 }

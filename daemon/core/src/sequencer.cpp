@@ -21,6 +21,11 @@ namespace {
 // names the job's id, or refuses) and queues the job; a refusal frees the slot.
 template <class StoreStep>
 std::string start_job(SequencerCore& core, JobKind kind, StoreStep store_step) {
+  // Refused before the store step, so a job that could light no lamp leaves
+  // no session or calibration set behind.
+  if (const std::optional<std::string> reason = core.parts.guard.locked_out()) {
+    throw SequencerRefusal("locked_out", *reason);
+  }
   const std::stop_token stop = core.reserve();
   std::string id;
   try {

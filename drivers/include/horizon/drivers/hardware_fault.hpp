@@ -18,6 +18,7 @@ enum class FaultCode {
   Interlock,
   LampLimit,
   OnTimeExceeded,
+  LockedOut,  // LampGuard::lock_out: a safety condition outside the guard failed
   Unsupported,
   IoError,
 };

@@ -54,7 +54,7 @@ struct LampSwitchRecord {
   std::string lamp;  // "" when no lamp is wired to the channel
   bool on = false;
   // "requested", "start-up", "shutdown", "on-time limit", "interlock opened",
-  // "switching failed" (the all-off after a bank fault).
+  // "switching failed" (the all-off after a bank fault), "locked out".
   std::string reason;
 };
 
@@ -80,6 +80,14 @@ class LampGuard {
   void all_off();
   // Throws the recorded fault if there is one.
   void check();
+  // Locks every lamp out for the rest of the guard's life, for a safety
+  // condition it cannot see itself (horizond: its lamp guardian died): every
+  // lamp off at once, and switch_on refuses with LockedOut and `reason`. A lamp
+  // that was on also records a LockedOut fault, which the next call throws, so
+  // the job that lit it ends. The first reason stays.
+  void lock_out(const std::string& reason);
+  // The lock-out's reason, when there is one.
+  std::optional<std::string> locked_out() const;
 
   std::vector<int> channels_on() const;
   std::optional<HardwareFault> pending_fault() const;
@@ -131,6 +139,7 @@ class LampGuard {
   std::vector<LampSwitchRecord> log_;
   std::uint64_t changes_ = 0;                       // bumped by every switch, so the timer re-plans
   std::optional<Clock::time_point> retry_all_off_;  // a timer all-off that failed
+  std::optional<std::string> locked_out_;           // lock_out's reason
   std::jthread timer_;                              // last: it starts once everything above exists
 };
 

@@ -76,9 +76,9 @@ SequencerSettings sequencer_settings(const config::RigConfig& rig);
 
 // A request the sequencer refuses before any job starts. `code` is stable:
 // "busy" (a job runs), "no_calibration", "calibration_incomplete",
-// "not_resumable", plus the store's codes passed through: a StoreError of the
-// store step becomes a SequencerRefusal with its code_name() ("not_found",
-// "invalid_id", "disk_full", ...).
+// "not_resumable", "locked_out" (the lamp guard's lock-out: no lamp may go on), plus the store's
+// codes passed through: a StoreError of the store step becomes a SequencerRefusal with its
+// code_name() ("not_found", "invalid_id", "disk_full", ...).
 class SequencerRefusal : public std::runtime_error {
  public:
   SequencerRefusal(std::string code, const std::string& message)

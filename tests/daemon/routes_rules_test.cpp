@@ -150,6 +150,8 @@ TEST_F(RoutesRules, AnUnknownRouteIsA404) {
 TEST(RoutesToken, AMutatingRouteWithoutTheTokenIsA401) {
   DaemonUnderTest daemon([](config::RigConfig& rig, const std::filesystem::path& dir) {
     std::ofstream(dir / "token") << "s3cret-bench-token\n";
+    // The daemon refuses a token file other users can read (token_file_test.cpp).
+    std::filesystem::permissions(dir / "token", std::filesystem::perms::owner_read);
     rig.api.token_file = (dir / "token").string();
   });
   expect_error(daemon.post("/calibrations"), 401, "unauthorized");

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "bench_daemon.hpp"
@@ -28,6 +29,7 @@ class ApiRules : public ::testing::Test {
 
   void SetUp() override {
     std::ofstream(token_dir_.path() / "token") << kToken << "\n";
+    fs::permissions(token_dir_.path() / "token", fs::perms::owner_read | fs::perms::owner_write);
     try {
       bench_.start();
     } catch (const std::exception& error) {
@@ -129,6 +131,48 @@ TEST(ApiListen, BeyondLoopbackWithoutATokenFileIsRefused) {
     EXPECT_NE(run.output.find("token"), std::string::npos)
         << "the refusal should say a token file is needed:\n"
         << run.output;
+  });
+}
+
+// Issue 14, defect 6: a token file others may read, a symbolic link to
+// /etc/passwd and a token with an embedded newline used to start silently.
+// horizond refuses each before it starts anything: exit 1 and one line that
+// names the file and what to do.
+TEST(ApiTokenFile, AnUnsafeTokenFileStopsTheStartInOneLine) {
+  run_or_fail([&] {
+    const ScratchDir dir("horizon-it-token-file");
+    const fs::path token = dir.path() / "token";
+    const auto refusal = [&](const std::string& why) {
+      RigOptions options;
+      options.token_file = token.string();
+      const RigFiles rig = write_rig(dir.path(), options);
+      const ProgramRun run =
+          run_program({horizond_binary().string(), "--config", rig.config.string(), "--listen",
+                       "127.0.0.1:" + std::to_string(rig.port)},
+                      30s);
+      EXPECT_EQ(run.exit_code, 1) << why << ":\n" << run.output;
+      EXPECT_EQ(run.output.rfind("horizond: " + rig.config.string() + ": api.token_file: ", 0), 0U)
+          << why << ":\n"
+          << run.output;
+      EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << why << ": one line:\n"
+                                                                           << run.output;
+      return run.output;
+    };
+    std::ofstream(token) << kToken << "\n";
+    fs::permissions(token, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                               fs::perms::others_read);
+    EXPECT_NE(refusal("mode 0644").find("readable by other users (mode 0644): chmod 600"),
+              std::string::npos);
+    fs::permissions(token, fs::perms::group_write | fs::perms::others_write, fs::perm_options::add);
+    EXPECT_NE(refusal("mode 0666").find("readable and writable by other users (mode 0666)"),
+              std::string::npos);
+    fs::remove(token);
+    fs::create_symlink("/etc/passwd", token);
+    EXPECT_NE(refusal("a link to /etc/passwd").find("is a symbolic link"), std::string::npos);
+    fs::remove(token);
+    std::ofstream(token) << "integration-test\ntoken-5f1c9a\n";
+    fs::permissions(token, fs::perms::owner_read | fs::perms::owner_write);
+    EXPECT_NE(refusal("an embedded newline").find("holds more than one line"), std::string::npos);
   });
 }
 

@@ -1,44 +1,14 @@
 #include "daemon_parts.hpp"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <iterator>
-
+#include "horizon/daemon/app/token_file.hpp"
 #include "horizon/sim/bench.hpp"
 #include "horizon/sim/sim_camera.hpp"
 #include "horizon/sim/sim_relay_bank.hpp"
 
 namespace horizon::daemon::app_detail {
 
-namespace {
-
-std::string trimmed(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) {
-    return "";
-  }
-  return text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
-}
-
-}  // namespace
-
 std::string read_token(const config::RigConfig& rig, const std::string& source) {
-  const std::string& file = rig.api.token_file;
-  if (file.empty()) {
-    return "";
-  }
-  std::ifstream in(file);
-  if (!in) {
-    throw StartupFailure(source + ": api.token_file: cannot read " + file + " (" +
-                         std::strerror(errno) + ")");
-  }
-  const std::string token =
-      trimmed(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
-  if (token.empty()) {
-    throw StartupFailure(source + ": api.token_file: " + file + " is empty; put the token in it");
-  }
-  return token;
+  return rig.api.token_file.empty() ? "" : read_token_file(rig.api.token_file, source);
 }
 
 api::HttpSettings http_settings(const config::RigConfig& rig, const DaemonOptions& options) {

@@ -15,8 +15,8 @@
 
 namespace horizon::daemon::app_detail {
 
-// The token of api.token_file (surrounding white space dropped), "" when none
-// is configured; StartupFailure naming the file when it cannot be read or is empty.
+// The token of api.token_file ("" when none is configured), checked as
+// read_token_file (token_file.hpp) says.
 std::string read_token(const config::RigConfig& rig, const std::string& source);
 
 api::HttpSettings http_settings(const config::RigConfig& rig, const DaemonOptions& options);

@@ -1,9 +1,12 @@
 // horizond: the capture bench's daemon (docs/api.md, docs/systemd.md).
 //
 //   horizond --config RIG.json [--state-dir DIR] [--listen ADDR:PORT] [--log-level L]
-//       serves the API, runs calibrations and captures; tells systemd READY,
-//       STATUS, WATCHDOG and STOPPING (Type=notify); SIGTERM or SIGINT cancels
-//       the job (lamps off at once), stops the API, switches all off, exits 0.
+//       forks its lamp guardian first, which switches every lamp off once
+//       horizond is gone by any cause (all_off/guardian.hpp); serves the API,
+//       runs calibrations and captures; tells systemd READY, STATUS, WATCHDOG
+//       and STOPPING (Type=notify); SIGTERM or SIGINT cancels the job (lamps
+//       off at once), stops the API, switches all off, lets the guardian
+//       switch all off again and waits for it, exits 0.
 //   horizond --all-off --config RIG.json
 //       switches every lamp off and exits: systemd's ExecStopPost, so a crash
 //       never leaves a lamp on.
@@ -11,26 +14,39 @@
 // A start-up error (config, device, state directory, port) is one line naming
 // the file, JSON path or device, and exit status 1.
 
+#include <spdlog/spdlog.h>
+#include <sys/stat.h>
+
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
-#include "all_off/all_off.hpp"
 #include "horizon/common/logging.hpp"
 #include "horizon/common/version.hpp"
 #include "horizon/config/load.hpp"
+#include "horizon/daemon/all_off/all_off.hpp"
+#include "horizon/daemon/all_off/guardian.hpp"
 #include "horizon/daemon/app/daemon.hpp"
+#include "horizon/daemon/app/token_file.hpp"
+#include "horizon/drivers/registry.hpp"
 
 namespace {
 
 constexpr int kExitBadUsage = 2;
 constexpr int kExitStartupFailed = 1;
+// How long a stopping horizond waits for its guardian's own all-off: its
+// retries on a busy relay device, and a margin.
+constexpr std::chrono::seconds kGuardianWindDown{15};
 
 struct Options {
   bool all_off = false;
+  bool guardian = false;
   std::string config_path;
   std::string state_dir;
   std::string listen;
@@ -50,9 +66,11 @@ sigset_t block_stop_signals() {
   return signals;
 }
 
-horizon::daemon::DaemonOptions daemon_options(const Options& options) {
+horizon::daemon::DaemonOptions daemon_options(const Options& options,
+                                              std::shared_ptr<horizon::daemon::Guardian> guardian) {
   horizon::daemon::DaemonOptions out;
   out.source = options.config_path;
+  out.guardian = std::move(guardian);
   if (!options.state_dir.empty()) {
     out.state_dir = options.state_dir;
   }
@@ -63,6 +81,81 @@ horizon::daemon::DaemonOptions daemon_options(const Options& options) {
   }
   out.notifier = horizon::daemon::systemd_notifier();
   return out;
+}
+
+// What the guardian does once horizond is gone: the all-off of --all-off.
+// After a death it says everything; after a clean stop, which already
+// switched everything off, one line, or everything when something failed.
+int guardian_all_off(const horizon::config::RigConfig& rig, const std::string& path,
+                     horizon::daemon::DaemonEnd end) {
+  const auto open = [&] { return horizon::drivers::open_relay_bank(rig, path); };
+  if (end == horizon::daemon::DaemonEnd::Died) {
+    return horizon::daemon::switch_every_lamp_off(rig, path, open, std::cerr, std::cerr);
+  }
+  std::ostringstream said;
+  const int status = horizon::daemon::switch_every_lamp_off(rig, path, open, said, said);
+  if (status == horizon::daemon::kAllOff) {
+    spdlog::info("every lamp switched off again after horizond stopped");
+  } else {
+    std::cerr << said.str();
+  }
+  return status;
+}
+
+// The guardian is horizond again (guardian.hpp says why not a bare fork),
+// started before any device is open. Once horizond is gone (a clean stop, a
+// crash, kill -9) it opens the relays through the same code as --all-off and
+// switches every channel off.
+std::shared_ptr<horizon::daemon::Guardian> start_guardian(const horizon::config::RigConfig& rig,
+                                                          const Options& options) {
+  const std::string level = options.log_level_given ? options.log_level : rig.log_level;
+  return horizon::daemon::Guardian::start(
+      "/proc/self/exe",
+      {"horizond", "--guardian", "--config", options.config_path, "--log-level", level});
+}
+
+// `horizond --guardian`, as start_guardian runs it: the link on its fd 3.
+int be_guardian(const Options& options) {
+  struct stat link {};
+  if (::fstat(horizon::daemon::kGuardianLinkFd, &link) != 0 || !S_ISSOCK(link.st_mode)) {
+    std::cerr << "horizond: --guardian is how horizond starts its own lamp guardian; it is not "
+                 "run by hand\n";
+    return kExitBadUsage;
+  }
+  horizon::setup_logging("horizond-guardian", options.log_level);
+  horizon::config::RigConfig rig;
+  try {
+    rig = horizon::config::load_rig_config(options.config_path);
+  } catch (const horizon::config::ConfigError& error) {
+    std::cerr << "horizond guardian: " << error.what() << "\n";
+    return horizon::daemon::kAllOffBadConfig;
+  }
+  return horizon::daemon::run_guardian(
+      horizon::daemon::kGuardianLinkFd,
+      [&](horizon::daemon::DaemonEnd end) {
+        return guardian_all_off(rig, options.config_path, end);
+      },
+      std::cerr);
+}
+
+// Runs the daemon until SIGTERM or SIGINT; the exit status. The daemon and
+// its relays are closed when this returns.
+int run_daemon(const horizon::config::RigConfig& rig, const Options& options,
+               std::shared_ptr<horizon::daemon::Guardian> guardian, const sigset_t& signals) {
+  std::optional<horizon::daemon::Daemon> daemon;
+  try {
+    daemon.emplace(rig, daemon_options(options, std::move(guardian)));
+    daemon->start();
+  } catch (const std::exception& error) {
+    std::cerr << "horizond: " << error.what() << "\n";
+    return kExitStartupFailed;
+  }
+  int signal = 0;
+  sigwait(&signals, &signal);
+  std::cerr << "horizond: " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
+            << ": stopping (lamps off)\n";
+  daemon->stop();
+  return 0;
 }
 
 int serve(const Options& options) {
@@ -79,20 +172,31 @@ int serve(const Options& options) {
   if (!options.log_level_given) {
     horizon::set_log_level(rig.log_level);
   }
-  std::optional<horizon::daemon::Daemon> daemon;
   try {
-    daemon.emplace(rig, daemon_options(options));
-    daemon->start();
+    // Checked before anything starts, so a bad token file costs only its one
+    // line (the daemon reads it again when it builds its HTTP server).
+    if (!rig.api.token_file.empty()) {
+      horizon::daemon::read_token_file(rig.api.token_file, options.config_path);
+    }
   } catch (const std::exception& error) {
     std::cerr << "horizond: " << error.what() << "\n";
     return kExitStartupFailed;
   }
-  int signal = 0;
-  sigwait(&signals, &signal);
-  std::cerr << "horizond: " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
-            << ": stopping (lamps off)\n";
-  daemon->stop();
-  return 0;
+  std::shared_ptr<horizon::daemon::Guardian> guardian;
+  try {
+    guardian = start_guardian(rig, options);
+  } catch (const std::exception& error) {
+    std::cerr << "horizond: cannot start the lamp guardian: " << error.what() << "\n";
+    return kExitStartupFailed;
+  }
+  const int status = run_daemon(rig, options, guardian, signals);
+  const std::string how = guardian->release(kGuardianWindDown);
+  if (how == horizon::daemon::kGuardianDone) {
+    spdlog::info("the lamp guardian switched every lamp off again and exited");
+  } else {
+    spdlog::error("the lamp guardian (pid {}) {}", guardian->pid(), how);
+  }
+  return status;
 }
 
 }  // namespace
@@ -103,6 +207,8 @@ int main(int argc, char** argv) {
   Options options;
   app.add_flag("--all-off", options.all_off,
                "switch every lamp of the rig off and exit (systemd's ExecStopPost)");
+  // Hidden: horizond starts its lamp guardian this way (start_guardian).
+  app.add_flag("--guardian", options.guardian)->group("");
   app.add_option("--config", options.config_path, "the rig config, e.g. /etc/horizond/rig.json");
   app.add_option("--state-dir", options.state_dir,
                  "sessions and calibrations (default: the config's state_dir)");
@@ -125,6 +231,9 @@ int main(int argc, char** argv) {
                         "RIG.json\n"
                       : "horizond: needs the rig config: horizond --config RIG.json\n");
     return kExitBadUsage;
+  }
+  if (options.guardian) {
+    return be_guardian(options);
   }
   if (!options.all_off) {
     return serve(options);

@@ -68,8 +68,9 @@ horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 # are tests/daemon/store_*.cpp.
 # horizon_tools: the sequencer's capture is compared with a synthetic session.
 horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
-                   horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB)
-# The sd_notify test runs the real horizond.
+                   horizon_daemon_store horizon_daemon_app horizon_all_off horizon_tools
+                   PkgConfig::HTTPLIB)
+# The sd_notify and guardian tests run the real horizond.
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
 # The `horizon` client commands against a fake horizond on loopback (horizon/client/).

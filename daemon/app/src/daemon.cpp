@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "daemon_parts.hpp"
+#include "guardian_watch.hpp"
 #include "horizon/daemon/event_bus.hpp"
 #include "horizon/daemon/lamp_ledger.hpp"
 #include "horizon/daemon/operator_prompts.hpp"
@@ -61,6 +62,22 @@ struct Daemon::Parts {
     http = std::make_unique<api::HttpServer>(http_settings(rig, options));
     api::add_routes(*http, api::RouteContext{*sequencer, *store, *guard, *ledger, events, rig,
                                              sim ? &*sim : nullptr, options.keep_alive});
+    if (options.guardian) {
+      guardian_watch = std::make_unique<GuardianWatch>(
+          *options.guardian, [this](const std::string& how) { guardian_lost(how); });
+    }
+  }
+
+  // Safety first: without a guardian nothing would switch a lamp off if
+  // horizond died now, so no lamp may go on until a restart brings a new one.
+  void guardian_lost(const std::string& how) {
+    const std::string reason =
+        "the lamp guardian (pid " + std::to_string(options.guardian->pid()) + ") " + how +
+        ": nothing would switch the lamps off if horizond died now, so no lamp may go on "
+        "until horizond is restarted (systemctl restart horizond)";
+    spdlog::error("{}", reason);
+    guard->lock_out(reason);
+    events.publish("warning", {{"message", reason}});
   }
 
   std::unique_ptr<SessionStore> open_store() {
@@ -101,7 +118,10 @@ struct Daemon::Parts {
     std::string last;
     std::uint64_t after = events.last_sequence();
     for (;;) {
-      const std::string line = status_line(sequencer->status());
+      std::string line = status_line(sequencer->status());
+      if (guard->locked_out()) {
+        line += " (lamps locked out: see the log)";
+      }
       if (line != last) {
         notify("STATUS=" + line);
         last = line;
@@ -131,6 +151,8 @@ struct Daemon::Parts {
   std::unique_ptr<api::HttpServer> http;
   std::jthread status_relay;
   bool stopped = false;
+  // Last, so it is gone before anything its report touches.
+  std::unique_ptr<GuardianWatch> guardian_watch;
 };
 
 std::pair<std::string, int> parse_listen(const std::string& text) {

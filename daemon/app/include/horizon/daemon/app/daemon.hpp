@@ -7,7 +7,8 @@
 //   config -> session store (its lock first, so a second horizond on the same
 //   state directory stops before touching the relays of the first) -> backends
 //   -> lamp guard (all lamps off) -> lamp ledger -> operator prompts ->
-//   sequencer -> HTTP server with the routes -> start
+//   sequencer -> HTTP server with the routes -> the lamp guardian's watch ->
+//   start
 
 #include <chrono>
 #include <filesystem>
@@ -25,6 +26,7 @@
 
 namespace horizon::daemon {
 
+class Guardian;
 class Sequencer;
 
 // Why horizond cannot start, in one line, e.g.
@@ -43,6 +45,10 @@ struct DaemonOptions {
   drivers::SimRigOverrides sim;
   // Null: no service manager is told anything.
   std::shared_ptr<ServiceNotifier> notifier;
+  // horizond's lamp guardian (horizon/daemon/all_off/guardian.hpp), null in
+  // tests without one. When it dies the lamp guard locks every lamp out, the
+  // error is logged and published, and GET /status warns, until a restart.
+  std::shared_ptr<Guardian> guardian;
   std::chrono::milliseconds keep_alive{std::chrono::seconds(10)};
 };
 

@@ -80,10 +80,15 @@ horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
 if(TARGET horizond AND TARGET horizon)
   horizon_test_suite(horizon_integration_tests integration LABEL integration horizon_pipeline
                      PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_imgcodecs)
+  # A stand-in daemon that dies of std::terminate with its lamp guardian
+  # armed, which horizond itself offers no way to cause (guardian_test.cpp).
+  add_executable(horizon_guardian_host support/guardian_host.cpp)
+  target_link_libraries(horizon_guardian_host PRIVATE horizon_all_off horizon_sim horizon_warnings)
   target_compile_definitions(horizon_integration_tests PRIVATE
     HORIZON_HORIZOND_BINARY="$<TARGET_FILE:horizond>"
-    HORIZON_HORIZON_BINARY="$<TARGET_FILE:horizon>")
-  add_dependencies(horizon_integration_tests horizond horizon)
+    HORIZON_HORIZON_BINARY="$<TARGET_FILE:horizon>"
+    HORIZON_GUARDIAN_HOST="$<TARGET_FILE:horizon_guardian_host>")
+  add_dependencies(horizon_integration_tests horizond horizon horizon_guardian_host)
 endif()
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)

@@ -42,6 +42,11 @@ int BenchDaemon::kill_hard() {
   return daemon_->kill_hard();
 }
 
+int BenchDaemon::kill_with(int signal) {
+  events_.reset();
+  return daemon_->kill_with(signal);
+}
+
 fs::path BenchDaemon::session(const std::string& id) const {
   return session_folder(rig_.state_dir, id);
 }

@@ -31,6 +31,8 @@ class BenchDaemon {
   void start();
   int stop();       // SIGTERM: the exit code
   int kill_hard();  // SIGKILL
+  // SIGKILL, SIGABRT, ...; returns once horizond and its lamp guardian ended.
+  int kill_with(int signal);
 
   const fs::path& folder() const { return dir_.path(); }
   const RigFiles& rig() const { return rig_; }

@@ -1,8 +1,10 @@
-// kill -9 during the fifth lamp (S): the relay board keeps that lamp on, as a
-// real board outlives the process that switched it; `horizond --all-off`
-// (systemd's ExecStopPost) and the next start switch it off; the session is
-// interrupted, resumes through the API and completes without rewriting a
-// captured image, with the same maps as an uninterrupted run.
+// kill -9 during the fifth lamp (S): a real relay board outlives the process
+// that switched it, so horizond's lamp guardian switches S off once horizond
+// is gone (guardian_test.cpp measures how soon); a board still left with S on
+// is switched off by `horizond --all-off` (systemd's ExecStopPost) and by the
+// next start; the session is interrupted, resumes through the API and
+// completes without rewriting a captured image, with the same maps as an
+// uninterrupted run.
 //
 // The sim camera's noise depends on the seed, the bench's state (target, lamps
 // lit, exposure) and how often this camera object has rendered that state
@@ -77,8 +79,9 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
         << "the first four targets were not stored while S settled";
     EXPECT_EQ(bench.kill_hard(), -9);
 
-    EXPECT_EQ(relay_state(bench.rig().relay_state), only_on(kChannelS))
-        << "the board must keep lamp S on after a kill -9, as real relays do";
+    EXPECT_EQ(relay_state(bench.rig().relay_state), std::vector<bool>(8, false))
+        << "the lamp guardian must switch lamp S off once horizond is killed:\n"
+        << bench.daemon().output();
     const nlohmann::json killed = read_manifest(bench.session(id));
     EXPECT_EQ(killed.value("state", ""), "capturing");
     const std::map<std::string, std::string> before = target_checksums(bench.session(id));
@@ -88,6 +91,8 @@ TEST(CrashAndResume, KillDuringTheFifthLampThenResumeCompletesTheSameSession) {
     }
     EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");
 
+    // A board left with S on (as if the guardian had been killed too).
+    write_relay_state(bench.rig().relay_state, only_on(kChannelS));
     const ProgramRun all_off = run_program(
         {horizond_binary().string(), "--all-off", "--config", bench.rig().config.string()}, 30s);
     EXPECT_EQ(all_off.exit_code, 0) << all_off.output;

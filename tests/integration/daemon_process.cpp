@@ -194,6 +194,58 @@ bool wait_relay_on(const fs::path& state_file, int channel, std::chrono::millise
   return false;
 }
 
+namespace {
+
+// /proc/PID/stat: "PID (COMM) STATE PPID ..."; COMM may hold spaces and
+// parentheses, so the fields are read after its last ')'.
+std::optional<std::pair<char, pid_t>> state_and_parent(pid_t pid) {
+  const std::string stat = read_text(fs::path("/proc") / std::to_string(pid) / "stat");
+  const auto close = stat.rfind(')');
+  if (close == std::string::npos) {
+    return std::nullopt;
+  }
+  std::istringstream fields(stat.substr(close + 1));
+  char state = '?';
+  pid_t parent = -1;
+  fields >> state >> parent;
+  return std::make_pair(state, parent);
+}
+
+}  // namespace
+
+std::vector<pid_t> child_processes(pid_t pid) {
+  std::vector<pid_t> children;
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc", error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const pid_t candidate = std::stoi(name);
+    const auto found = state_and_parent(candidate);
+    if (found && found->second == pid && found->first != 'Z') {
+      children.push_back(candidate);
+    }
+  }
+  return children;
+}
+
+bool process_ended(pid_t pid) {
+  const auto found = state_and_parent(pid);
+  return !found || found->first == 'Z' || found->first == 'X';
+}
+
+bool wait_process_ended(pid_t pid, std::chrono::milliseconds timeout) {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  while (!process_ended(pid)) {
+    if (Clock::now() >= deadline) {
+      return false;
+    }
+    std::this_thread::sleep_for(1ms);
+  }
+  return true;
+}
+
 ProgramRun run_program(const std::vector<std::string>& argv, std::chrono::milliseconds timeout) {
   const ScratchDir scratch("horizon-it-run");
   const fs::path log = scratch.path() / "output.txt";
@@ -284,14 +336,27 @@ int DaemonProcess::stop(std::chrono::milliseconds timeout) {
 }
 
 int DaemonProcess::kill_hard() {
+  return kill_with(SIGKILL);
+}
+
+int DaemonProcess::kill_with(int signal) {
   if (pid_ <= 0) {
     throw std::logic_error("horizond is not running");
   }
-  ::kill(pid_, SIGKILL);
+  const pid_t guardian = guardian_pid();
+  ::kill(pid_, signal);
   int status = 0;
   ::waitpid(pid_, &status, 0);
   pid_ = -1;
+  if (guardian > 0) {
+    wait_process_ended(guardian, 10s);
+  }
   return exit_code_of(status);
+}
+
+pid_t DaemonProcess::guardian_pid() const {
+  const std::vector<pid_t> children = pid_ > 0 ? child_processes(pid_) : std::vector<pid_t>{};
+  return children.empty() ? -1 : children.front();
 }
 
 std::string DaemonProcess::output() const {

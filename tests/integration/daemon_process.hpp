@@ -63,6 +63,14 @@ void write_relay_state(const fs::path& state_file, const std::vector<bool>& cont
 // `channel` reads on; false when `timeout` passes first.
 bool wait_relay_on(const fs::path& state_file, int channel, std::chrono::milliseconds timeout);
 
+// The processes whose parent is `pid` (for horizond: its lamp guardian).
+std::vector<pid_t> child_processes(pid_t pid);
+// Whether `pid` has ended: gone, or a zombie nobody reaps (a container's
+// init may leave orphans unreaped).
+bool process_ended(pid_t pid);
+// Polls until `pid` has ended; false when `timeout` passes first.
+bool wait_process_ended(pid_t pid, std::chrono::milliseconds timeout);
+
 struct ProgramRun {
   int exit_code = -1;  // -N: killed by signal N; -1000: timed out (killed)
   std::string output;  // stdout and stderr, interleaved
@@ -89,7 +97,14 @@ class DaemonProcess {
   int stop(std::chrono::milliseconds timeout = std::chrono::seconds(30));
   // SIGKILL, as a crash or the OOM killer; returns -9 once it is gone.
   int kill_hard();
+  // Sends `signal` (SIGKILL, SIGABRT, SIGSEGV, ...) and waits until horizond
+  // has died of it, then until its lamp guardian has switched the lamps off
+  // and ended (at most 10 s), so the relay board is settled; the exit code.
+  int kill_with(int signal);
   bool running() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
+  // horizond's lamp guardian (its one child), -1 when there is none.
+  pid_t guardian_pid() const;
 
   int port() const { return rig_.port; }
   const RigFiles& rig() const { return rig_; }

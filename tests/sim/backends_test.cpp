@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -88,8 +89,38 @@ TEST(SimRelayBank, StateFileOutlivesTheProcess) {
   EXPECT_TRUE(bench->lamps_lit()[4]) << "the lamp is still lit on the bench";
   second.all_off();
   EXPECT_FALSE(read_relay_state(file)[4]);
-  EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path(), file) << "a temporary file was left behind: " << entry.path();
+  }
   EXPECT_FALSE(bench->lamps_lit()[4]);
+}
+
+// Two boards on one state file at once, as the lamp guardian and systemd's
+// ExecStopPost all-off after a watchdog abort: every write lands whole and
+// none fails because the other took its temporary file.
+TEST(SimRelayBank, TwoWritersAtOnceNeverBreakEachOther) {
+  const ScratchDir dir;
+  const auto file = dir.path() / "relays.state";
+  std::atomic<int> failures{0};
+  const auto writer = [&](int channel) {
+    SimRelayBank board({8, file, {}});
+    for (int i = 0; i < 100; ++i) {
+      try {
+        board.set(channel, i % 2 == 0);
+      } catch (const std::exception&) {
+        ++failures;
+      }
+    }
+  };
+  std::thread first(writer, 1);
+  std::thread second(writer, 6);
+  first.join();
+  second.join();
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(read_relay_state(file).size(), 8U);
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path(), file) << "left behind: " << entry.path();
+  }
 }
 
 TEST(SimRelayBank, StateFileFolderIsCreatedAndGarbageIsAFault) {

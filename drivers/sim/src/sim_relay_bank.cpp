@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -26,10 +27,19 @@ void fsync_path(const std::filesystem::path& path, int flags) {
   }
 }
 
+// A temporary name no other writer uses at the same time: two boards may
+// write one state file at once (horizond's lamp guardian and systemd's
+// ExecStopPost all-off after a watchdog abort), and a shared name would let
+// one rename the other's half-written file or find it gone.
+std::filesystem::path temporary_for(const std::filesystem::path& file) {
+  static std::atomic<unsigned> writes{0};
+  return file.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(++writes);
+}
+
 // Temporary file, fsync, rename, fsync of the folder: a crash leaves the old
 // state or the new one, never half of either.
 void write_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path temporary = file.string() + ".tmp";
+  const std::filesystem::path temporary = temporary_for(file);
   std::error_code ignored;  // a missing folder shows as the write failing below
   if (file.has_parent_path()) {
     std::filesystem::create_directories(file.parent_path(), ignored);
@@ -38,6 +48,7 @@ void write_atomically(const std::filesystem::path& file, const std::string& text
     std::ofstream out(temporary, std::ios::trunc);
     out << text;
     if (!out.flush()) {
+      std::filesystem::remove(temporary, ignored);  // each name is used once: none may pile up
       throw HardwareFault(FaultCode::IoError,
                           "cannot write the sim relay state " + temporary.string());
     }

@@ -2,7 +2,8 @@
 # horizond --all-off: a sim relay state file left with lamps on (as after a
 # kill -9) reads all off afterwards; a rig whose relay device is missing exits
 # non-zero naming the device and the config path; without a config horizond
-# says it needs one.
+# says it needs one; --guardian (horizond's own lamp guardian) refuses to run
+# by hand.
 #   usage: all_off.sh HORIZON_BINARY SOURCE_DIR HORIZOND_BINARY
 set -euo pipefail
 source_dir=${2:?usage: all_off.sh HORIZON_BINARY SOURCE_DIR HORIZOND_BINARY}
@@ -53,5 +54,9 @@ run 2
 expect_line "needs the rig config: horizond --config RIG.json"
 run 2 --all-off
 expect_line "--all-off needs the rig config"
+
+echo "horizond --guardian is horizond's own: run by hand (no link on fd 3) it refuses"
+run 2 --guardian --config "$work/rig.json" 3<&-
+expect_line "--guardian is how horizond starts its own lamp guardian; it is not run by hand"
 
 echo "all horizond --all-off checks passed"

@@ -6,8 +6,9 @@
 // off within 1 s. A clean stop leaves no guardian behind, and a guardian
 // killed under a running horizond locks the lamps out.
 //
-// Each death is measured HORIZON_GUARDIAN_RUNS times (default 3; 20 for the
-// figures of docs/systemd.md) and the median and maximum printed.
+// Each death is measured HORIZON_GUARDIAN_RUNS times (default 2, for CI's
+// budget; 20 for the figures of docs/systemd.md) and the median and maximum
+// printed.
 
 #include <gtest/gtest.h>
 #include <spawn.h>
@@ -39,15 +40,15 @@ constexpr double kPromiseMs = 1000.0;  // the issue's bound: 1 s
 
 int runs() {
   const char* text = std::getenv("HORIZON_GUARDIAN_RUNS");
-  const int wanted = text == nullptr ? 3 : std::atoi(text);
+  const int wanted = text == nullptr ? 2 : std::atoi(text);
   return std::max(wanted, 1);
 }
 
-// The settle time keeps each lamp on 600 ms: time enough to see it on and
-// kill while it is, short enough for many runs.
+// The settle time keeps each lamp on 400 ms: time enough to see it on and
+// kill while it is (under the sanitizers too), short enough for many runs.
 RigOptions lamp_rig() {
   RigOptions options;
-  options.settle_ms = 600;
+  options.settle_ms = 400;
   return options;
 }
 

@@ -84,20 +84,19 @@ horizon::daemon::DaemonOptions daemon_options(const Options& options,
 }
 
 // What the guardian does once horizond is gone: the all-off of --all-off.
-// After a death it says everything; after a clean stop, which already
-// switched everything off, one line, or everything when something failed.
+// After a death it says everything. After a clean stop, which switched
+// everything off already, it says one line: that all is off, or why the
+// relays could not be reached.
 int guardian_all_off(const horizon::config::RigConfig& rig, const std::string& path,
                      horizon::daemon::DaemonEnd end) {
   const auto open = [&] { return horizon::drivers::open_relay_bank(rig, path); };
   if (end == horizon::daemon::DaemonEnd::Died) {
     return horizon::daemon::switch_every_lamp_off(rig, path, open, std::cerr, std::cerr);
   }
-  std::ostringstream said;
-  const int status = horizon::daemon::switch_every_lamp_off(rig, path, open, said, said);
+  std::ostringstream each_lamp;
+  const int status = horizon::daemon::switch_every_lamp_off(rig, path, open, each_lamp, std::cerr);
   if (status == horizon::daemon::kAllOff) {
     spdlog::info("every lamp switched off again after horizond stopped");
-  } else {
-    std::cerr << said.str();
   }
   return status;
 }
@@ -193,7 +192,8 @@ int serve(const Options& options) {
   const std::string how = guardian->release(kGuardianWindDown);
   if (how == horizon::daemon::kGuardianDone) {
     spdlog::info("the lamp guardian switched every lamp off again and exited");
-  } else {
+  } else if (how.rfind("exited with status", 0) != 0) {
+    // Killed, or still at work; an exit status of its own it has explained.
     spdlog::error("the lamp guardian (pid {}) {}", guardian->pid(), how);
   }
   return status;

@@ -70,6 +70,9 @@ horizon_test_suite(horizon_drivers_tests drivers horizon_drivers)
 horizon_test_suite(horizon_daemon_tests daemon horizon_daemon_core horizon_daemon_api
                    horizon_daemon_store horizon_daemon_app horizon_all_off horizon_tools
                    PkgConfig::HTTPLIB)
+# The all-off's test drives the real GPIO backend over the fake chips.
+target_sources(horizon_daemon_tests PRIVATE drivers/fakes/fake_gpio.cpp)
+target_include_directories(horizon_daemon_tests PRIVATE drivers)
 # The sd_notify and guardian tests run the real horizond.
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")

@@ -26,6 +26,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "horizon/common/logging.hpp"
 #include "horizon/common/version.hpp"
@@ -94,9 +95,17 @@ int guardian_all_off(const horizon::config::RigConfig& rig, const std::string& p
     return horizon::daemon::switch_every_lamp_off(rig, path, open, std::cerr, std::cerr);
   }
   std::ostringstream each_lamp;
-  const int status = horizon::daemon::switch_every_lamp_off(rig, path, open, each_lamp, std::cerr);
+  std::ostringstream why;
+  const int status = horizon::daemon::switch_every_lamp_off(rig, path, open, each_lamp, why);
   if (status == horizon::daemon::kAllOff) {
     spdlog::info("every lamp switched off again after horizond stopped");
+  }
+  // Its lines name the guardian, not horizond, whose own error came first.
+  std::istringstream lines(why.str());
+  for (std::string line; std::getline(lines, line);) {
+    const std::string_view own = "horizond: ";
+    std::cerr << "horizond guardian: " << (line.rfind(own, 0) == 0 ? line.substr(own.size()) : line)
+              << "\n";
   }
   return status;
 }

@@ -159,7 +159,35 @@ TEST(Guardian, ALampGoesOffWithinASecondOfAnAbort) {
   run_or_fail([] { lamp_off_after_death_by(SIGABRT, "kill -ABRT"); });
 }
 
+// In the sanitizer build ASan takes SIGSEGV itself, writes its report and
+// exits 1, which takes hundreds of milliseconds; horizond as installed has no
+// such handler, so here too the kernel's default action kills it.
+class KernelTakesSegfaults {
+ public:
+  KernelTakesSegfaults() {
+    const char* options = std::getenv("ASAN_OPTIONS");
+    if (options != nullptr) {
+      saved_ = options;
+    }
+    ::setenv("ASAN_OPTIONS",
+             (saved_ ? *saved_ + ":" : std::string()).append("handle_segv=0").c_str(), 1);
+  }
+  ~KernelTakesSegfaults() {
+    if (saved_) {
+      ::setenv("ASAN_OPTIONS", saved_->c_str(), 1);
+    } else {
+      ::unsetenv("ASAN_OPTIONS");
+    }
+  }
+  KernelTakesSegfaults(const KernelTakesSegfaults&) = delete;
+  KernelTakesSegfaults& operator=(const KernelTakesSegfaults&) = delete;
+
+ private:
+  std::optional<std::string> saved_;
+};
+
 TEST(Guardian, ALampGoesOffWithinASecondOfASegfault) {
+  const KernelTakesSegfaults kernel;
   run_or_fail([] { lamp_off_after_death_by(SIGSEGV, "kill -SEGV"); });
 }
 

@@ -77,6 +77,7 @@ struct Daemon::Parts {
         "until horizond is restarted (systemctl restart horizond)";
     spdlog::error("{}", reason);
     guard->lock_out(reason);
+    guardian_gone = true;
     events.publish("warning", {{"message", reason}});
   }
 
@@ -119,7 +120,7 @@ struct Daemon::Parts {
     std::uint64_t after = events.last_sequence();
     for (;;) {
       std::string line = status_line(sequencer->status());
-      if (guard->locked_out()) {
+      if (guardian_gone) {
         line += " (lamps locked out: see the log)";
       }
       if (line != last) {
@@ -140,6 +141,9 @@ struct Daemon::Parts {
   DaemonOptions options;
   // Before the sequencer: its heartbeat reads it until the sequencer is gone.
   std::atomic<bool> ready{false};
+  // Set by the guardian's watch; read by the STATUS= relay without taking the
+  // lamp guard's lock, which a switching bank holds for milliseconds.
+  std::atomic<bool> guardian_gone{false};
   EventBus events;  // first: the guard's fault callback publishes on it
   std::unique_ptr<SessionStore> store;
   drivers::RigBackends backends;

@@ -104,10 +104,13 @@ struct Figures {
   std::string describe() const {
     std::vector<double> sorted = ms;
     std::sort(sorted.begin(), sorted.end());
+    const std::size_t half = sorted.size() / 2;
+    const double median =
+        sorted.size() % 2 == 1 ? sorted[half] : (sorted[half - 1] + sorted[half]) / 2.0;
     std::ostringstream text;
     text.precision(1);
-    text << std::fixed << "median " << sorted[sorted.size() / 2] << " ms, max " << sorted.back()
-         << " ms over " << sorted.size() << " runs";
+    text << std::fixed << "median " << median << " ms, max " << sorted.back() << " ms over "
+         << sorted.size() << " runs";
     return text.str();
   }
 };

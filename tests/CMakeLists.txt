@@ -71,9 +71,12 @@ horizon_test_suite(horizon_drivers_tests drivers THREADED horizon_drivers)
 # are tests/daemon/store_*.cpp.
 # horizon_tools: the sequencer's capture is compared with a synthetic session.
 horizon_test_suite(horizon_daemon_tests daemon THREADED horizon_daemon_core horizon_daemon_api
-                   horizon_daemon_store horizon_daemon_app horizon_tools PkgConfig::HTTPLIB
-                   horizon_test_hostile)
-# The sd_notify test runs the real horizond.
+                   horizon_daemon_store horizon_daemon_app horizon_all_off horizon_tools
+                   PkgConfig::HTTPLIB horizon_test_hostile)
+# The all-off's test drives the real GPIO backend over the fake chips.
+target_sources(horizon_daemon_tests PRIVATE drivers/fakes/fake_gpio.cpp)
+target_include_directories(horizon_daemon_tests PRIVATE drivers)
+# The sd_notify and guardian tests run the real horizond.
 add_dependencies(horizon_daemon_tests horizond)
 target_compile_definitions(horizon_daemon_tests PRIVATE HORIZOND_BINARY="$<TARGET_FILE:horizond>")
 if(HORIZON_SANITIZE_THREAD)
@@ -101,10 +104,15 @@ horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
 if(TARGET horizond AND TARGET horizon)
   horizon_test_suite(horizon_integration_tests integration LABEL integration horizon_pipeline
                      PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_imgcodecs)
+  # A stand-in daemon that dies of std::terminate with its lamp guardian
+  # armed, which horizond itself offers no way to cause (guardian_test.cpp).
+  add_executable(horizon_guardian_host support/guardian_host.cpp)
+  target_link_libraries(horizon_guardian_host PRIVATE horizon_all_off horizon_sim horizon_warnings)
   target_compile_definitions(horizon_integration_tests PRIVATE
     HORIZON_HORIZOND_BINARY="$<TARGET_FILE:horizond>"
-    HORIZON_HORIZON_BINARY="$<TARGET_FILE:horizon>")
-  add_dependencies(horizon_integration_tests horizond horizon)
+    HORIZON_HORIZON_BINARY="$<TARGET_FILE:horizon>"
+    HORIZON_GUARDIAN_HOST="$<TARGET_FILE:horizon_guardian_host>")
+  add_dependencies(horizon_integration_tests horizond horizon horizon_guardian_host)
 endif()
 # `horizon eval`'s metrics, lights and report (horizon/tools/evaluation.hpp).
 horizon_test_suite(horizon_evaluation_tests evaluation horizon_tools)

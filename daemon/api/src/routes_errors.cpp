@@ -26,6 +26,7 @@ int http_status_of(std::string_view code) {
       {"session_damaged", 409},
       {"calibration_unreadable", 409},
       {"calibration_damaged", 409},
+      {"locked_out", 409},
       {"disk_full", 507},
       // The HTTP layer's, before any route (http_wire.cpp).
       {"malformed_request", 400},

@@ -103,7 +103,8 @@ horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)
 # tests start the built horizond and horizon, so they are built first.
 if(TARGET horizond AND TARGET horizon)
   horizon_test_suite(horizon_integration_tests integration LABEL integration horizon_pipeline
-                     PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_imgcodecs)
+                     PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_imgcodecs
+                     horizon_test_hostile)
   # A stand-in daemon that dies of std::terminate with its lamp guardian
   # armed, which horizond itself offers no way to cause (guardian_test.cpp).
   add_executable(horizon_guardian_host support/guardian_host.cpp)

@@ -3,17 +3,12 @@
 // the session fails with disk_full, lamps off, and nothing is listed that is
 // not on disk. Mounting needs root; elsewhere the test skips, saying so.
 
-#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/mount.h>
-#include <sys/statvfs.h>
-#include <unistd.h>
-
-#include <cstring>
 
 #include "bench_daemon.hpp"
 #include "bench_jobs.hpp"
+#include "tmpfs_mount.hpp"
 
 namespace horizon::integration {
 namespace {
@@ -24,61 +19,10 @@ constexpr std::uintmax_t kMiB = 1024 * 1024;
 // The store wants about 17 MB free for a 160x120 session (daemon/store/README.md).
 constexpr std::uintmax_t kTmpfsSize = 40 * kMiB;
 
-class TmpfsMount {
- public:
-  TmpfsMount(const fs::path& where, std::uintmax_t bytes) : where_(where) {
-    const std::string options = "size=" + std::to_string(bytes);
-    if (::mount("tmpfs", where.c_str(), "tmpfs", 0, options.c_str()) != 0) {
-      error_ = std::strerror(errno);
-    }
-  }
-  ~TmpfsMount() {
-    if (error_.empty()) {
-      ::umount2(where_.c_str(), MNT_DETACH);
-    }
-  }
-  TmpfsMount(const TmpfsMount&) = delete;
-  TmpfsMount& operator=(const TmpfsMount&) = delete;
-  const std::string& error() const { return error_; }
-
- private:
-  fs::path where_;
-  std::string error_;
-};
-
-std::uintmax_t free_bytes(const fs::path& folder) {
-  struct statvfs stats {};
-  ::statvfs(folder.c_str(), &stats);
-  return static_cast<std::uintmax_t>(stats.f_bavail) * stats.f_frsize;
-}
-
-// Takes all the free space of the file system but `leave` bytes. The daemon
-// may be writing meanwhile (an image), so what is free is read again and
-// the file grown again until a growth fits.
-void fill_leaving(const fs::path& file, std::uintmax_t leave) {
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  ASSERT_GE(fd, 0) << std::strerror(errno);
-  off_t size = 0;
-  int result = ENOSPC;
-  for (int attempt = 0; attempt < 50 && result == ENOSPC; ++attempt) {
-    const std::uintmax_t available = free_bytes(file.parent_path());
-    const auto growth = static_cast<off_t>(available > leave ? available - leave : 0);
-    result = growth > 0 ? ::posix_fallocate(fd, size, growth) : 0;
-    if (result == 0) {
-      size += growth;
-    }
-  }
-  EXPECT_EQ(result, 0) << std::strerror(result);
-  ::close(fd);
-}
-
 // horizond on the sim bench with its state directory on a small tmpfs.
 class DiskFull : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (::geteuid() != 0) {
-      GTEST_SKIP() << "mounting the small tmpfs this test needs takes root";
-    }
     bench_ = std::make_unique<BenchDaemon>();
     tmpfs_ = std::make_unique<TmpfsMount>(bench_->rig().state_dir, kTmpfsSize);
     if (!tmpfs_->error().empty()) {
@@ -96,18 +40,17 @@ class DiskFull : public ::testing::Test {
 TEST_F(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
   run_or_fail([&] {
     BenchDaemon& bench = *bench_;
-    const fs::path filler = bench.rig().state_dir / "filler";
 
-    fill_leaving(filler, 1 * kMiB);
+    ASSERT_TRUE(tmpfs_->fill_leaving(1 * kMiB));
     const Reply refused = bench.api().post("/sessions", {{"name", "no-room"}});
     EXPECT_EQ(refused.status, 507) << refused.body;
     EXPECT_EQ(refused.code(), "disk_full") << refused.body;
-    fs::remove(filler);
+    tmpfs_->free_filler();
 
     const std::size_t from = bench.events().mark();
     const std::string id = start_capture(bench.api(), "fills-up");
     // Room for session.json's rewrites, none for a frame.
-    fill_leaving(filler, 48 * 1024);
+    ASSERT_TRUE(tmpfs_->fill_leaving(48 * 1024));
     std::size_t cursor = from;
     EXPECT_EQ(answer_next_prompt(bench.api(), bench.events(), cursor), "place_target");
     const nlohmann::json done = wait_job_done(bench.events(), id, from);
@@ -132,14 +75,13 @@ TEST_F(DiskFull, RefusesASessionWithoutRoomAndFailsOneThatRunsOutOfIt) {
 TEST_F(DiskFull, ASessionOutOfRoomIsNeverLeftCapturingAndResumesOnceSpaceIsFreed) {
   run_or_fail([&] {
     BenchDaemon& bench = *bench_;
-    const fs::path filler = bench.rig().state_dir / "filler";
 
     const std::size_t from = bench.events().mark();
     const std::string id = start_capture(bench.api(), "no-room-at-all");
     std::size_t cursor = from;
     EXPECT_EQ(answer_next_prompt(bench.api(), bench.events(), cursor), "place_target");
     wait_progress_at_lamp(bench.events(), id, "E", from);
-    fill_leaving(filler, 0);
+    ASSERT_TRUE(tmpfs_->fill_leaving(0));
     const nlohmann::json done = wait_job_done(bench.events(), id, from);
     const nlohmann::json failure = done.value("failure", nlohmann::json::object());
     EXPECT_EQ(done.value("state", ""), "failed") << done;
@@ -156,7 +98,7 @@ TEST_F(DiskFull, ASessionOutOfRoomIsNeverLeftCapturingAndResumesOnceSpaceIsFreed
     EXPECT_EQ(failed.json.value("state", ""), "failed") << failed.body;
     EXPECT_EQ(read_manifest(bench.session(id)).value("state", ""), "capturing");
 
-    fs::remove(filler);
+    tmpfs_->free_filler();
     bench.api().get("/sessions");  // the store writes what it held at its next call
     EXPECT_EQ(read_manifest(bench.session(id)).value("state", ""), "failed");
     EXPECT_EQ(join_lines(manifest_mismatches(bench.session(id))), "");

@@ -48,7 +48,8 @@ std::chrono::milliseconds LampWatch::longest_on() const {
   const Clock::time_point now = Clock::now();
   for (const auto& since : on_since_) {
     if (since) {
-      longest = std::max(longest, std::chrono::duration_cast<std::chrono::milliseconds>(now - *since));
+      longest =
+          std::max(longest, std::chrono::duration_cast<std::chrono::milliseconds>(now - *since));
     }
   }
   return longest;
@@ -61,9 +62,9 @@ std::optional<std::chrono::milliseconds> LampWatch::all_off_since(
     {
       const std::lock_guard lock(mutex_);
       if (all_off_) {
-        return all_off_since_ <= since ? std::chrono::milliseconds(0)
-                                       : std::chrono::duration_cast<std::chrono::milliseconds>(
-                                             all_off_since_ - since);
+        return all_off_since_ <= since
+                   ? std::chrono::milliseconds(0)
+                   : std::chrono::duration_cast<std::chrono::milliseconds>(all_off_since_ - since);
       }
     }
     if (Clock::now() > deadline) {

@@ -33,7 +33,7 @@ class LampWatch {
   void run(std::stop_token stop);
 
   std::filesystem::path state_file_;
-  mutable std::mutex mutex_;  // guards the three below
+  mutable std::mutex mutex_;                                // guards the three below
   std::vector<std::optional<Clock::time_point>> on_since_;  // per channel, while on
   std::chrono::milliseconds longest_{0};
   bool all_off_ = true;

@@ -32,8 +32,8 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-using std::chrono::milliseconds;
 using nlohmann::json;
+using std::chrono::milliseconds;
 
 constexpr milliseconds kMaxLampOn{15000};  // config/rig.sim.json timing.max_lamp_on_ms
 // The watch polls every millisecond and the board's file is rewritten after
@@ -69,7 +69,10 @@ struct Plan {
   std::string broken_lamp;           // dead or stuck: repaired before the resume
   int kill_signal = 0;               // SIGKILL or SIGABRT, 0: none
   milliseconds kill_after{0};        // after the target prompt is answered
-  std::optional<std::uintmax_t> disk_left;  // bytes left free, when the disk is filled
+  // The disk filled, leaving this many bytes free: before the start (the
+  // session is refused) or once its target prompt is answered (it fails).
+  std::optional<std::uintmax_t> disk_left;
+  bool disk_full_before_start = false;
   bool slowloris = false;
   bool streams = false;
 
@@ -116,8 +119,9 @@ Plan draw_plan(std::mt19937_64& rng, bool can_fill_disk) {
     plan.kill_signal = chance(rng) < 0.5 ? SIGKILL : SIGABRT;
     plan.kill_after = milliseconds(static_cast<int>(chance(rng) * 900));
   }
-  if (can_fill_disk && chance(rng) < 0.1) {
-    plan.disk_left = static_cast<std::uintmax_t>(chance(rng) * 3 * 1024 * 1024);
+  if (can_fill_disk && chance(rng) < 0.12) {
+    plan.disk_full_before_start = chance(rng) < 0.25;
+    plan.disk_left = static_cast<std::uintmax_t>(chance(rng) * 256 * 1024);
   }
   plan.slowloris = chance(rng) < 0.3;
   plan.streams = chance(rng) < 0.3;
@@ -156,7 +160,7 @@ struct Tally {
   int resumed_complete = 0;
   int deleted = 0;
   double longest_lamp_on_ms = 0;
-  int images_checked = 0;
+  int image_checks = 0;
   std::vector<std::string> violations;
 
   json to_json() const {
@@ -166,6 +170,7 @@ struct Tally {
             {"first_pass", first_pass},
             {"faults", faults},
             {"kills", kills},
+            {"kills_with_a_lamp_on", off.size()},
             {"lamps_off_after_death_ms",
              {{"median", off.empty() ? 0.0 : off[off.size() / 2]},
               {"max", off.empty() ? 0.0 : off.back()}}},
@@ -173,7 +178,7 @@ struct Tally {
             {"resumed_complete", resumed_complete},
             {"deleted", deleted},
             {"longest_lamp_on_ms", longest_lamp_on_ms},
-            {"images_checked", images_checked},
+            {"image_checks", image_checks},
             {"violations", violations}};
   }
 };
@@ -217,8 +222,8 @@ class Soak {
 
   // The session under its faults; its id, unless it was refused at the start.
   std::optional<std::string> first_pass(const std::string& name, const Plan& plan) {
-    if (plan.disk_left) {
-      disk_->fill_leaving(*plan.disk_left);
+    if (plan.disk_left && plan.disk_full_before_start) {
+      fill_disk(*plan.disk_left);
     }
     Siege siege = start_siege(plan, bench_.rig().port);
     if (!plan.sim_faults.empty()) {
@@ -235,23 +240,26 @@ class Soak {
       return std::nullopt;
     }
     const std::string id = started.json.value("id", "");
+    std::size_t cursor = from;
+    answer_next_prompt(bench_.api(), bench_.events(), cursor);
+    if (plan.disk_left && !plan.disk_full_before_start) {
+      fill_disk(*plan.disk_left);
+    }
     if (plan.kill_signal != 0) {
-      kill_during(id, plan, from);
+      kill_during(id, plan);
       return id;
     }
-    const JobOutcome outcome = run_job(bench_.api(), bench_.events(), id, from);
+    const JobOutcome outcome = run_job(bench_.api(), bench_.events(), id, cursor);
     const std::string state = outcome.done.value("state", "");
     const json failure = outcome.done.value("failure", json());
-    ++tally_.first_pass[failure.is_object() ? state + ": " + failure.value("code", "")
-                                            : state];
+    ++tally_.first_pass[failure.is_object() ? state + ": " + failure.value("code", "") : state];
     expect_lamps_off_after_job(name);
     return id;
   }
 
-  void kill_during(const std::string& id, const Plan& plan, std::size_t from) {
-    std::size_t cursor = from;
-    answer_next_prompt(bench_.api(), bench_.events(), cursor);
+  void kill_during(const std::string& id, const Plan& plan) {
     std::this_thread::sleep_for(plan.kill_after);
+    const bool lamp_on = !watch_.all_off_since(Clock::now(), 0ms);
     const Clock::time_point killed_at = Clock::now();
     bench_.daemon().kill_with(plan.kill_signal);
     ++tally_.kills;
@@ -259,7 +267,9 @@ class Soak {
     if (!off) {
       violation(id + ": a lamp still on 5 s after horizond was killed");
     } else {
-      tally_.off_after_death_ms.push_back(static_cast<double>(off->count()));
+      if (lamp_on) {
+        tally_.off_after_death_ms.push_back(static_cast<double>(off->count()));
+      }
       if (*off > kOffAfterDeath) {
         violation(id + ": the lamps went off " + std::to_string(off->count()) +
                   " ms after horizond was killed (at most 1000 ms)");
@@ -273,6 +283,12 @@ class Soak {
     const std::string state = session.json.value("state", "");
     if (state != "interrupted" && state != "complete" && state != "failed") {
       violation(id + ": after the kill and a restart the session is " + session.body);
+    }
+  }
+
+  void fill_disk(std::uintmax_t leave) {
+    if (!disk_->fill_leaving(leave)) {
+      violation("could not fill the soak's tmpfs");
     }
   }
 
@@ -316,7 +332,7 @@ class Soak {
       violation(id + ": " + mismatch);
     }
     for (const auto& [lamp, sum] : target_checksums(folder)) {
-      ++tally_.images_checked;
+      ++tally_.image_checks;
       const auto [seen, inserted] = stored_.emplace(id + "/" + lamp, sum);
       if (!inserted && seen->second != sum) {
         violation(id + ": target " + lamp + " changed after it was stored");
@@ -379,7 +395,7 @@ TEST(Soak, CapturesUnderRandomFaultsKeepEveryInvariant) {
     RigOptions options = prepared_bench().options;
     options.frame_retries = 1;  // a single camera timeout is retried, two fail the lamp
     BenchDaemon bench(options);
-    std::optional<TmpfsMount> disk;
+    std::optional<TmpfsMount> disk;  // unmounted before the bench's folder goes
     disk.emplace(bench.rig().state_dir, kTmpfsBytes);
     if (!disk->error().empty()) {
       std::cout << "soak: no disk-full faults (" << disk->error() << ")\n";

@@ -31,7 +31,7 @@ bool is_hang_up(const error_code& error) {
 bool ConnectionTable::make_room(const net::ip::address& peer) {
   const auto from_peer = per_client_.find(peer);
   if (from_peer != per_client_.end() && from_peer->second >= max_per_client_) {
-    const auto victim = oldest_receiving(peer);
+    const auto victim = oldest_evictable(peer);
     if (!victim) {
       return false;
     }
@@ -40,7 +40,7 @@ bool ConnectionTable::make_room(const net::ip::address& peer) {
     victim->close();
   }
   if (static_cast<int>(open_.size()) >= max_connections_) {
-    const auto victim = oldest_receiving(std::nullopt);
+    const auto victim = oldest_evictable(std::nullopt);
     if (!victim) {
       return false;
     }
@@ -50,15 +50,22 @@ bool ConnectionTable::make_room(const net::ip::address& peer) {
   return true;
 }
 
-std::shared_ptr<Connection> ConnectionTable::oldest_receiving(
+std::shared_ptr<Connection> ConnectionTable::oldest_evictable(
     const std::optional<net::ip::address>& peer) const {
+  // A connection already closing (its refusal sent, lingering) goes first,
+  // then the one that has waited longest for its request.
+  const auto rank = [](const Connection& connection) {
+    return connection.phase() == Connection::Phase::closing ? 0 : 1;
+  };
   std::shared_ptr<Connection> oldest;
   for (const auto& connection : open_) {
-    if (connection->phase() != Connection::Phase::receiving ||
+    const Connection::Phase phase = connection->phase();
+    if ((phase != Connection::Phase::receiving && phase != Connection::Phase::closing) ||
         (peer && connection->peer() != *peer)) {
       continue;
     }
-    if (!oldest || connection->phase_since() < oldest->phase_since()) {
+    if (!oldest || rank(*connection) < rank(*oldest) ||
+        (rank(*connection) == rank(*oldest) && connection->phase_since() < oldest->phase_since())) {
       oldest = connection;
     }
   }

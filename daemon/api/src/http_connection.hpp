@@ -33,9 +33,10 @@ class ConnectionTable {
   ConnectionTable(int max_connections, int max_per_client)
       : max_connections_(max_connections), max_per_client_(max_per_client) {}
 
-  // Makes room for a connection from `peer`: closes the oldest connection
-  // still receiving its request (from that peer when its bound is reached),
-  // or returns false when every connection is busy with a reply or a stream.
+  // Makes room for a connection from `peer`: closes a connection already on
+  // its way out (a refusal sent) or else the oldest one still receiving its
+  // request (from that peer when its bound is reached); false when every
+  // connection is busy with a reply or a stream.
   bool make_room(const net::ip::address& peer);
   void add(const std::shared_ptr<Connection>& connection);
   void remove(const Connection& connection);
@@ -44,7 +45,7 @@ class ConnectionTable {
   std::size_t size() const { return open_.size(); }
 
  private:
-  std::shared_ptr<Connection> oldest_receiving(const std::optional<net::ip::address>& peer) const;
+  std::shared_ptr<Connection> oldest_evictable(const std::optional<net::ip::address>& peer) const;
 
   int max_connections_;
   int max_per_client_;

@@ -3,12 +3,12 @@
 // it prints figures, against whatever daemon listens on the port, so the same
 // command measures any build.
 //
-//   http_siege PORT [TOKEN]
+//   http_siege PORT [SAMPLES] [TOKEN]
 //
 // For each scenario it starts the attackers, waits for them to be in place,
-// then times 40 GET /status and 40 POST /cancel (idempotent when idle), each on
-// a fresh connection, and prints the median, 95th percentile and worst
-// latency, and how many got no reply within 15 s.
+// then times SAMPLES (default 40) GET /status and as many POST /cancel
+// (idempotent when idle), each on a fresh connection, and prints the median,
+// 95th percentile and worst latency, and how many got no reply within 15 s.
 
 #include <algorithm>
 #include <chrono>
@@ -28,7 +28,6 @@ using namespace std::chrono_literals;
 using horizon::testing::RawConnection;
 using horizon::testing::SlowCrowd;
 
-constexpr int kSamples = 40;
 constexpr auto kGiveUp = 15s;
 
 struct Figures {
@@ -38,10 +37,10 @@ struct Figures {
   int unanswered = 0;
 };
 
-Figures measure(const std::function<horizon::testing::TimedReply()>& request) {
+Figures measure(int samples, const std::function<horizon::testing::TimedReply()>& request) {
   std::vector<double> took;
   Figures figures;
-  for (int i = 0; i < kSamples; ++i) {
+  for (int i = 0; i < samples; ++i) {
     const horizon::testing::TimedReply reply = request();
     if (reply.status() == 0) {
       ++figures.unanswered;
@@ -117,11 +116,12 @@ std::vector<Scenario> scenarios() {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: http_siege PORT [TOKEN]\n");
+    std::fprintf(stderr, "usage: http_siege PORT [SAMPLES] [TOKEN]\n");
     return 2;
   }
   const int port = std::atoi(argv[1]);
-  const std::string token = argc > 2 ? argv[2] : "";
+  const int samples = argc > 2 ? std::max(1, std::atoi(argv[2])) : 40;
+  const std::string token = argc > 3 ? argv[3] : "";
   std::printf(
       "| while | GET /status median / p95 / worst (ms) | unanswered | POST /cancel "
       "median / p95 / worst (ms) | unanswered |\n|---|---|---|---|---|\n");
@@ -129,12 +129,13 @@ int main(int argc, char** argv) {
     const Siege siege = scenario.start(port);
     std::this_thread::sleep_for(3s);  // the attackers connect and start sending
     const Figures status =
-        measure([&] { return horizon::testing::timed_get(port, "/status", kGiveUp); });
-    const Figures cancel = measure(
-        [&] { return horizon::testing::timed_post(port, "/cancel", "{}", token, kGiveUp); });
+        measure(samples, [&] { return horizon::testing::timed_get(port, "/status", kGiveUp); });
+    const Figures cancel = measure(samples, [&] {
+      return horizon::testing::timed_post(port, "/cancel", "{}", token, kGiveUp);
+    });
     std::printf("| %s | %.1f / %.1f / %.1f | %d/%d | %.1f / %.1f / %.1f | %d/%d |\n", scenario.name,
-                status.median_ms, status.p95_ms, status.worst_ms, status.unanswered, kSamples,
-                cancel.median_ms, cancel.p95_ms, cancel.worst_ms, cancel.unanswered, kSamples);
+                status.median_ms, status.p95_ms, status.worst_ms, status.unanswered, samples,
+                cancel.median_ms, cancel.p95_ms, cancel.worst_ms, cancel.unanswered, samples);
     std::fflush(stdout);
   }
   return 0;

@@ -41,8 +41,10 @@ include(Warnings)
 
 set(HORIZON_VERSION "${PROJECT_VERSION}")
 
-# Dependency directions (DESIGN.md): pipeline and config depend on no other part;
-# drivers on config only; daemon and tools on everything below them.
+# Dependency directions (DESIGN.md): pipeline and config depend on no other part
+# (but json, which depends on nlohmann-json only); drivers on config only;
+# daemon and tools on everything below them.
+add_subdirectory(json)
 add_subdirectory(common)
 add_subdirectory(config)
 add_subdirectory(pipeline)

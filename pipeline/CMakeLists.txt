@@ -1,5 +1,6 @@
 # horizon_pipeline: pure image processing on OpenCV and the standard library,
-# plus nlohmann-json and libcrypto (sha256) in its io (formats) module.
+# plus nlohmann-json (through horizon_json, which depends on nothing else) and
+# libcrypto (sha256) in its io (formats) module.
 # It knows nothing of hardware or the daemon.
 file(GLOB_RECURSE HORIZON_PIPELINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 # The normals' batch kernels have an AVX2 build on x86-64, chosen at run time
@@ -13,7 +14,7 @@ add_library(horizon_pipeline ${HORIZON_PIPELINE_SOURCES})
 target_include_directories(horizon_pipeline PUBLIC include)
 target_link_libraries(horizon_pipeline
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto Threads::Threads horizon_warnings)
+  PRIVATE OpenSSL::Crypto Threads::Threads horizon_json horizon_warnings)
 
 # -O3 lets GCC vectorise the per-pixel loops (RelWithDebInfo otherwise builds
 # with -O2): the integration baseline's passes and sweeps here, the loops over

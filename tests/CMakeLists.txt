@@ -56,6 +56,8 @@ target_link_libraries(horizon_test_support PUBLIC horizon_pipeline horizon_test_
 
 horizon_test_suite(horizon_common_tests common horizon_common)
 target_compile_definitions(horizon_common_tests PRIVATE HORIZON_EXPECTED_VERSION="${PROJECT_VERSION}")
+# The bounded JSON parser every file and request goes through (horizon/json).
+horizon_test_suite(horizon_json_tests json horizon_json)
 horizon_test_suite(horizon_config_tests config horizon_config)
 horizon_test_suite(horizon_pipeline_tests pipeline horizon_pipeline horizon_test_support)
 if(TARGET horizon_sim)

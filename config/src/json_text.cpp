@@ -5,6 +5,8 @@
 #include <set>
 #include <vector>
 
+#include "horizon/json/bounded_parse.hpp"
+
 namespace horizon::config {
 namespace {
 
@@ -79,25 +81,6 @@ bool DuplicateKeyFinder::key(string_t& name) {
   return true;
 }
 
-// nlohmann reports a byte offset; people count lines and columns from 1.
-std::string line_and_column(const std::string& text, std::size_t byte) {
-  const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
-  const auto newlines = std::count(text.begin(), text.begin() + static_cast<long>(end), '\n');
-  const std::size_t line_start = text.rfind('\n', end == 0 ? 0 : end - 1);
-  const std::size_t column =
-      (line_start == std::string::npos || end == 0) ? end + 1 : end - line_start;
-  return "line " + std::to_string(newlines + 1) + ", column " + std::to_string(column);
-}
-
-// Keeps nlohmann's reason ("syntax error while parsing ...") without its
-// "[json.exception.parse_error.101] parse error at line 1, column 5: " prefix.
-std::string reason_of(const nlohmann::json::parse_error& error) {
-  const std::string what = error.what();
-  const std::size_t column = what.find("column ");
-  const std::size_t colon = what.find(": ", column == std::string::npos ? 0 : column);
-  return colon == std::string::npos ? what : what.substr(colon + 2);
-}
-
 bool is_blank(const std::string& text) {
   return std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c); });
 }
@@ -109,17 +92,15 @@ std::optional<Json> parse_json_text(const std::string& text, Issues& issues) {
     issues.add("", "the file is empty (expected a JSON object)");
     return std::nullopt;
   }
-  Json root;
-  try {
-    root = Json::parse(text, nullptr, true, true);
-  } catch (const nlohmann::json::parse_error& error) {
-    issues.add("",
-               "invalid JSON at " + line_and_column(text, error.byte) + ": " + reason_of(error));
+  bounded_json::Parsed<Json> parsed = bounded_json::try_parse<Json>(text, {.allow_comments = true});
+  if (!parsed.value) {
+    issues.add("", parsed.failure.message());
     return std::nullopt;
   }
+  // A second pass over text the bounded parse accepted, so never deeper than its limit.
   DuplicateKeyFinder finder(issues);
   Json::sax_parse(text, &finder, nlohmann::json::input_format_t::json, true, true);
-  return root;
+  return std::move(parsed.value);
 }
 
 }  // namespace horizon::config

@@ -7,3 +7,5 @@ target_link_libraries(horizon_daemon_api
   PUBLIC nlohmann_json::nlohmann_json horizon_daemon_core horizon_daemon_store
   PRIVATE PkgConfig::HTTPLIB horizon_common opencv_imgcodecs spdlog::spdlog Threads::Threads
           horizon_warnings)
+# Request bodies and stored manifests are parsed with limits (horizon/json).
+target_link_libraries(horizon_daemon_api PRIVATE horizon_json)

@@ -6,4 +6,4 @@ add_library(horizon_daemon_store ${HORIZON_DAEMON_STORE_SOURCES})
 target_include_directories(horizon_daemon_store PUBLIC include)
 target_link_libraries(horizon_daemon_store
   PUBLIC horizon_pipeline nlohmann_json::nlohmann_json opencv_core
-  PRIVATE opencv_imgcodecs horizon_warnings)
+  PRIVATE horizon_json opencv_imgcodecs horizon_warnings)

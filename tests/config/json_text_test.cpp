@@ -31,6 +31,30 @@ TEST(JsonText, TrailingCommaIsInvalidJson) {
   EXPECT_THAT(issues[0].message, HasSubstr("invalid JSON at line 2, column 1: "));
 }
 
+// 100,000 nested `[` crashed check-config and horizond (issue 14, defect 4).
+TEST(JsonText, NestingDeeperThan64LevelsIsRefusedWithItsPlace) {
+  std::string text = example_text("rig.sim.json");
+  const std::string position = "\"position_mm\": [0.0, 495.0, 495.0]";
+  text.replace(text.find(position), position.size(),
+               "\"position_mm\": " + std::string(100000, '[') + std::string(100000, ']'));
+  // Lamp N is on line 5; its position's 62nd `[` is the 65th level.
+  EXPECT_THAT(issues_of_text(text),
+              ElementsAre(Issue("",
+                                "invalid JSON at line 5, column 96: arrays and objects "
+                                "nested deeper than 64 levels")));
+}
+
+// 1e309 escaped as nlohmann's out_of_range: exit 1 with its raw text (defect 5).
+TEST(JsonText, ANumberBeyondADoubleIsRefusedWithItsPlace) {
+  std::string text = example_text("rig.sim.json");
+  const std::string gain = "\"gain\": 1.0";
+  text.replace(text.find(gain), gain.size(), "\"gain\": 1e309");
+  EXPECT_THAT(issues_of_text(text),
+              ElementsAre(Issue("",
+                                "invalid JSON at line 21, column 13: the number 1e309 is too "
+                                "large (numbers must lie between -1.8e308 and 1.8e308)")));
+}
+
 TEST(JsonText, EmptyFile) {
   EXPECT_THAT(issues_of_text(" \n"),
               ElementsAre(Issue("", "the file is empty (expected a JSON object)")));

@@ -93,6 +93,24 @@ TEST_F(RoutesRules, MalformedJsonIsA400) {
   expect_error(daemon().post("/calibrations", R"({"name": 5})"), 400, "invalid_argument");
 }
 
+// A number beyond a double answered 500 (nlohmann's out_of_range escaped), and
+// nesting 100,000 deep recursed without bound (issue 14, defects 4 and 5).
+TEST_F(RoutesRules, HostileJsonIsA400SayingWhereAndWhy) {
+  const httplib::Result huge = daemon().post("/continue", R"({"prompt_id":1e400})");
+  expect_error(huge, 400, "malformed_json");
+  EXPECT_EQ(body_of(huge)["message"],
+            "the request body is invalid JSON at line 1, column 14: the number 1e400 is too "
+            "large (numbers must lie between -1.8e308 and 1.8e308)");
+  // As deep as the 64 KiB body limit allows.
+  const httplib::Result deep =
+      daemon().post("/calibrations", std::string(30000, '[') + std::string(30000, ']'));
+  expect_error(deep, 400, "malformed_json");
+  EXPECT_EQ(body_of(deep)["message"],
+            "the request body is invalid JSON at line 1, column 65: arrays and objects nested "
+            "deeper than 64 levels");
+  EXPECT_EQ(daemon().status()["sequencer"]["state"], "idle");
+}
+
 TEST_F(RoutesRules, IdsThatCouldLeaveTheStateDirectoryAreA400) {
   for (const std::string path : {"/sessions/..%2F..%2Fetc", "/sessions/../../etc/passwd",
                                  "/sessions/..", "/sessions/%2E%2E/maps/maps.json",

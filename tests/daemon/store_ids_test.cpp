@@ -57,6 +57,13 @@ TEST(StoreIds, IsoTimesRoundTrip) {
   EXPECT_EQ(parse_iso_utc("2026-12-14T10:31:07Z"), fakes.now);
   EXPECT_EQ(parse_iso_utc("2026-12-14T10:31:07.250Z"), fakes.now);
   EXPECT_EQ(parse_iso_utc("2026-12-14 10:31:07"), std::nullopt);
+  EXPECT_EQ(parse_iso_utc("2026-12-14T10:31:07.123456789Z"), fakes.now);
+}
+
+// std::regex matches by recursion, a few frames per character: a calibration
+// whose "created" has a fraction of 100,000 digits overflowed the stack.
+TEST(StoreIds, AFractionOfAHundredThousandDigitsIsNoTime) {
+  EXPECT_EQ(parse_iso_utc("2026-12-14T10:31:07." + std::string(100000, '2') + "Z"), std::nullopt);
 }
 
 }  // namespace

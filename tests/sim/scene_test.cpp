@@ -6,6 +6,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "scratch_dir.hpp"
 #include "sim_test_support.hpp"
 
 namespace horizon::sim {
@@ -105,6 +106,31 @@ TEST(Scene, HeightPngWithScale) {
   EXPECT_NEAR(field.height_at(-15.0, 0.0), 2.0, 1e-4);
   EXPECT_NEAR(field.height_at(15.0, 0.0), 0.0, 1e-4);
   std::filesystem::remove_all(dir);
+}
+
+std::string load_error(const std::filesystem::path& file) {
+  try {
+    load_scene(file.string());
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "(loaded)";
+}
+
+// Nesting 100,000 deep and 1e309 in a scene file (issue 14, defects 4 and 5).
+TEST(Scene, HostileSceneFilesAreRefusedWithTheirPlace) {
+  const horizon::testing::ScratchDir dir("horizon-sim-hostile");
+  std::ofstream(dir / "deep.json") << R"({"solids": [{"type": "box", "size_mm": )"
+                                   << std::string(100000, '[') << std::string(100000, ']') << "}]}";
+  std::ofstream(dir / "huge.json") << R"({"background_albedo": 1e309})";
+  EXPECT_EQ(load_error(dir / "deep.json"),
+            (dir / "deep.json").string() +
+                ": invalid JSON at line 1, column 101: arrays and objects nested deeper than "
+                "64 levels");
+  EXPECT_EQ(load_error(dir / "huge.json"),
+            (dir / "huge.json").string() +
+                ": invalid JSON at line 1, column 23: the number 1e309 is too large (numbers "
+                "must lie between -1.8e308 and 1.8e308)");
 }
 
 TEST(Scene, EveryPresetFitsTheDefaultView) {

@@ -11,6 +11,8 @@
 #include <set>
 #include <thread>
 
+#include "horizon/json/bounded_parse.hpp"
+
 namespace horizon::daemon::api {
 
 namespace {
@@ -76,12 +78,11 @@ nlohmann::json ApiRequest::json() const {
   if (body.empty()) {
     return nlohmann::json::object();
   }
-  try {
-    return nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw ApiError(400, "malformed_json",
-                   std::string("the request body is not JSON: ") + error.what());
+  bounded_json::Parsed<nlohmann::json> parsed = bounded_json::try_parse(body);
+  if (!parsed.value) {
+    throw ApiError(400, "malformed_json", "the request body is " + parsed.failure.message());
   }
+  return std::move(*parsed.value);
 }
 
 std::optional<std::string> ApiRequest::query_value(const std::string& key) const {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "horizon/json/bounded_parse.hpp"
 #include "routes_internal.hpp"
 
 namespace horizon::daemon::api::detail {
@@ -11,11 +12,11 @@ using nlohmann::json;
 
 namespace {
 
-// session.json as stored (every key, including those the store does not model).
+// session.json as stored (every key, including those the store does not
+// model); null when it cannot be read.
 json manifest_of(const SessionInfo& info) {
   std::ifstream in(info.folder / "session.json");
-  json manifest = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return manifest.is_discarded() ? json(nullptr) : manifest;
+  return bounded_json::try_parse(in).value.value_or(nullptr);
 }
 
 json session_detail(const RouteContext& context, const std::string& id) {

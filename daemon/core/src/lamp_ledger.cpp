@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "horizon/json/bounded_parse.hpp"
 #include "horizon/pipeline/io/atomic_file.hpp"
 
 namespace horizon::daemon {
@@ -48,7 +49,7 @@ void LampLedger::load() {
     return;  // first start: every bulb new
   }
   try {
-    const nlohmann::json json = nlohmann::json::parse(in);
+    const nlohmann::json json = bounded_json::parse(in);
     if (json.at("format") != kFormat) {
       throw std::runtime_error("format is not " + std::string(kFormat));
     }

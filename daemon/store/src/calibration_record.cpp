@@ -13,6 +13,7 @@
 #include "folder_record.hpp"
 #include "horizon/daemon/store/ids.hpp"
 #include "horizon/daemon/store/store_error.hpp"
+#include "horizon/json/bounded_parse.hpp"
 #include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
@@ -225,10 +226,11 @@ void CalibrationRecord::save() const {
 
 std::unique_ptr<FolderRecord> load_calibration_record(const fs::path& folder) {
   const fs::path file = folder / kCalibrationManifestFile;
-  json document = json::parse(read_manifest_text(file), nullptr, false);
+  bounded_json::Parsed<json> parsed = bounded_json::try_parse(read_manifest_text(file));
+  json document = parsed.value ? std::move(*parsed.value) : json();
   Problems problems;
-  if (document.is_discarded())
-    problems.add("not valid JSON");
+  if (!parsed.value)
+    problems.add(parsed.failure.message());
   else
     check_document(document, problems);
   if (problems.empty() && document["id"] != folder.filename().string())

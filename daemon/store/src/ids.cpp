@@ -71,7 +71,10 @@ std::string iso_utc(std::chrono::system_clock::time_point when) {
 }
 
 std::optional<std::chrono::system_clock::time_point> parse_iso_utc(std::string_view text) {
-  static const std::regex kIso(R"((\d{4})-(\d\d)-(\d\d)T(\d\d):(\d\d):(\d\d)(\.\d+)?Z)");
+  // libstdc++'s regex matches by recursion, a few frames per character: an
+  // unbounded `\d+` let a fraction of 100,000 digits overflow the stack.
+  // Nine digits are nanoseconds.
+  static const std::regex kIso(R"((\d{4})-(\d\d)-(\d\d)T(\d\d):(\d\d):(\d\d)(\.\d{1,9})?Z)");
   std::cmatch match;
   if (!std::regex_match(text.begin(), text.end(), match, kIso))
     return std::nullopt;

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "horizon/json/bounded_parse.hpp"
 #include "horizon/sim/scene.hpp"
 #include "scene_json_reader.hpp"
 
@@ -99,6 +100,14 @@ Print read_print(const Reader& in) {
   in.fail("type", "unknown print type '" + type + "'");
 }
 
+Scene scene_of(const bounded_json::Parsed<nlohmann::json>& parsed, const std::string& source,
+               const std::filesystem::path& base_dir) {
+  if (!parsed.value) {
+    throw std::invalid_argument(source + ": " + parsed.failure.message());
+  }
+  return scene_from_json(*parsed.value, base_dir);
+}
+
 }  // namespace
 
 Scene scene_from_json(const nlohmann::json& json, const std::filesystem::path& base_dir) {
@@ -130,13 +139,13 @@ Scene load_scene(const std::string& name_or_path) {
     throw std::invalid_argument("'" + name_or_path +
                                 "' is neither a scene preset nor a readable file");
   }
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(file);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw std::invalid_argument(name_or_path + ": " + error.what());
-  }
-  return scene_from_json(json, std::filesystem::path(name_or_path).parent_path());
+  return scene_of(bounded_json::try_parse(file), name_or_path,
+                  std::filesystem::path(name_or_path).parent_path());
+}
+
+Scene parse_scene(const std::string& json_text, const std::string& source,
+                  const std::filesystem::path& base_dir) {
+  return scene_of(bounded_json::try_parse(json_text), source, base_dir);
 }
 
 }  // namespace horizon::sim

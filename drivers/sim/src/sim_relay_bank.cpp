@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "horizon/drivers/hardware_fault.hpp"
+#include "horizon/json/bounded_parse.hpp"
 
 namespace horizon::sim {
 
@@ -56,7 +57,7 @@ std::vector<bool> read_relay_state(const std::filesystem::path& file) {
     return {};
   }
   try {
-    const nlohmann::json json = nlohmann::json::parse(in);
+    const nlohmann::json json = bounded_json::parse(in);
     if (json.value("format", "") != kStateFormat) {
       throw std::runtime_error("not a " + std::string(kStateFormat) + " file");
     }

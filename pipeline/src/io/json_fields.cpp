@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "folder_paths.hpp"
+#include "horizon/json/bounded_parse.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
 
 namespace horizon::pipeline::io_detail {
@@ -206,17 +207,10 @@ std::string type_name(const json& value) {
 
 std::optional<json> parse_json_text(const std::string& text, const std::string& file,
                                     std::vector<FormatProblem>& problems) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& error) {
-    // nlohmann's message already gives the line and column; drop its "[json...]" tag.
-    std::string message = error.what();
-    const auto tag_end = message.find("] ");
-    if (tag_end != std::string::npos)
-      message = message.substr(tag_end + 2);
-    problems.push_back({file, "invalid JSON: " + message});
-    return std::nullopt;
-  }
+  bounded_json::Parsed<json> parsed = bounded_json::try_parse(text);
+  if (!parsed.value)
+    problems.push_back({file, parsed.failure.message()});
+  return std::move(parsed.value);
 }
 
 json unknown_keys(const json& document, const json& modelled) {

@@ -58,8 +58,9 @@ std::string element_path(const std::string& parent, std::size_t index);
 // "a string", "a number", ... for "expected X, got Y" messages.
 std::string type_name(const json& value);
 
-// Parses text as JSON; on a syntax error records it (with line and column)
-// against `file` and returns nothing.
+// Parses text as JSON (horizon/json's bounded parser: no deeper than its
+// limit, no number beyond a double); when it is refused records why, with
+// the line and column, against `file` and returns nothing.
 std::optional<json> parse_json_text(const std::string& text, const std::string& file,
                                     std::vector<FormatProblem>& problems);
 

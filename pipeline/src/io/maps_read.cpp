@@ -66,6 +66,14 @@ void read_map_images(const fs::path& folder, Maps& maps, std::vector<FormatProbl
 
 }  // namespace
 
+Maps parse_maps_manifest(const std::string& json_text) {
+  std::vector<FormatProblem> problems;
+  Maps maps = io_detail::maps_from_text(json_text, problems);
+  if (!problems.empty())
+    throw FormatError(problems);
+  return maps;
+}
+
 Maps read_maps(const fs::path& folder) {
   std::vector<FormatProblem> problems;
   const auto text = read_maps_text(folder, problems);

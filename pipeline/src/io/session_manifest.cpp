@@ -83,7 +83,10 @@ void ManifestParser::parse_header() {
     fields_.problem("id", "must not be empty");
   manifest_.id = id.value_or("");
   manifest_.created = fields_.string(root_, "created", Need::Required).value_or("");
-  static const std::regex kIsoUtc(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d+)?Z)");
+  // libstdc++'s regex matches by recursion, a few frames per character: an
+  // unbounded `\d+` let a fraction of 100,000 digits overflow the stack.
+  // Nine digits are nanoseconds.
+  static const std::regex kIsoUtc(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d{1,9})?Z)");
   if (!manifest_.created.empty() && !std::regex_match(manifest_.created, kIsoUtc))
     fields_.problem("created",
                     "expected an ISO 8601 UTC time such as 2026-12-14T10:31:07Z, got \"" +

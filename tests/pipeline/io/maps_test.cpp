@@ -154,6 +154,27 @@ TEST_F(MapsErrors, MissingMapsJson) {
   EXPECT_THAT(problems(), Contains(problem("maps.json", "missing: no maps.json in")));
 }
 
+// Nesting 100,000 deep and 1e309 crashed `horizon inspect` (issue 14, defects 4 and 5).
+TEST_F(MapsErrors, NestingDeeperThan64LevelsIsRefused) {
+  // A homography that is not a matrix is quoted in its message: that dump recursed.
+  std::string text = read_text(folder / "maps.json");
+  const std::string homography = "\"homography_px_to_mm\": ";
+  text.insert(text.find(homography) + homography.size(),
+              std::string(100000, '[') + std::string(100000, ']') + ", \"was\": ");
+  write_text(folder / "maps.json", text);
+  EXPECT_THAT(problems(),
+              Contains(problem("maps.json", "arrays and objects nested deeper than 64 levels")));
+  EXPECT_THROW(parse_maps_manifest(text), FormatError);
+}
+
+TEST_F(MapsErrors, ANumberBeyondADoubleIsRefused) {
+  std::string text = read_text(folder / "maps.json");
+  const std::string scale = "\"albedo_scale\": ";
+  text.insert(text.find(scale) + scale.size(), "-1e309, \"was\": ");
+  write_text(folder / "maps.json", text);
+  EXPECT_THAT(problems(), Contains(problem("maps.json", "the number -1e309 is too large")));
+}
+
 TEST_F(MapsErrors, MissingImage) {
   fs::remove(folder / "horizon/SE.png");
   EXPECT_THAT(problems(),

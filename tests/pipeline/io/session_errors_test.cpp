@@ -105,9 +105,34 @@ TEST_F(SessionErrors, FloatImage) {
 
 TEST_F(SessionErrors, BadJsonGivesLineAndColumn) {
   write_text(folder / "session.json", "{\n  \"format\": \"horizon-session/1\",\n  \"id\": ,\n}\n");
+  EXPECT_THAT(problems(),
+              Contains(problem("session.json", "invalid JSON at line 3, column 9: syntax error")));
+}
+
+// Nesting 100,000 deep crashed inspect, process and horizond (issue 14, defect
+// 4): a homography that is not a matrix is quoted in its message, and that
+// dump recursed once per level.
+TEST_F(SessionErrors, NestingDeeperThan64LevelsIsRefused) {
+  std::string text = read_text(folder / "session.json");
+  const std::string geometry = "\"geometry\": {";
+  text.insert(
+      text.find(geometry) + geometry.size(),
+      "\"homography_px_to_mm\": " + std::string(100000, '[') + std::string(100000, ']') + ",");
+  write_text(folder / "session.json", text);
   EXPECT_THAT(problems(), Contains(problem("session.json",
-                                           "invalid JSON: parse error at line 3, "
-                                           "column 9")));
+                                           "arrays and objects nested deeper "
+                                           "than 64 levels")));
+  EXPECT_THROW(parse_session_manifest(text), FormatError);
+}
+
+// 1e309 escaped as nlohmann's out_of_range (issue 14, defect 5).
+TEST_F(SessionErrors, ANumberBeyondADoubleIsRefused) {
+  std::string text = read_text(folder / "session.json");
+  const std::string gain = "\"gain\": ";
+  text.insert(text.find(gain) + gain.size(), "1e309, \"was\": ");
+  write_text(folder / "session.json", text);
+  EXPECT_THAT(problems(), Contains(problem("session.json", "the number 1e309 is too large")));
+  EXPECT_THROW(parse_session_manifest(text), FormatError);
 }
 
 TEST_F(SessionErrors, TopLevelNotAnObject) {
@@ -288,6 +313,21 @@ TEST_F(SessionErrors, BadState) {
 TEST_F(SessionErrors, BadCreatedTime) {
   edit([](json& session) { session["created"] = "yesterday"; });
   EXPECT_THAT(problems(), Contains(problem("session.json", "created: expected an ISO 8601 UTC")));
+}
+
+// std::regex matches by recursion, a few frames per character: a fraction of
+// a second of 100,000 digits overflowed the stack (issue 14; recursion the
+// nesting limit does not cover).
+TEST_F(SessionErrors, ACreatedTimeWithAHundredThousandDigitsIsRefused) {
+  edit([](json& session) {
+    session["created"] = "2026-12-14T10:31:07." + std::string(100000, '1') + "Z";
+  });
+  EXPECT_THAT(problems(), Contains(problem("session.json", "created: expected an ISO 8601 UTC")));
+}
+
+TEST_F(SessionErrors, CreatedTimesMayHaveUpToNanoseconds) {
+  edit([](json& session) { session["created"] = "2026-12-14T10:31:07.123456789Z"; });
+  EXPECT_THAT(problems(), IsEmpty());
 }
 
 TEST_F(SessionErrors, HomographyNotThreeByThree) {

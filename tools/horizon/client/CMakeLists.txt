@@ -7,4 +7,4 @@ add_library(horizon_client ${HORIZON_CLIENT_SOURCES})
 target_include_directories(horizon_client PUBLIC include)
 target_link_libraries(horizon_client
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::HTTPLIB Threads::Threads horizon_warnings)
+  PRIVATE horizon_json PkgConfig::HTTPLIB Threads::Threads horizon_warnings)

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "horizon/json/bounded_parse.hpp"
 #include "http.hpp"
 
 namespace horizon::client {
@@ -35,7 +36,7 @@ void throw_transport_error(const Endpoint& endpoint, httplib::Error error) {
 }
 
 void throw_api_failure(int status, const std::string& body) {
-  const nlohmann::json reply = nlohmann::json::parse(body, nullptr, false);
+  const nlohmann::json reply = bounded_json::try_parse(body).value.value_or(nullptr);
   if (reply.is_object() && reply.contains("message") && reply["message"].is_string()) {
     const std::string code = reply.value("code", std::string("http_") + std::to_string(status));
     throw ApiFailure(status, code, reply["message"].get<std::string>());
@@ -62,11 +63,12 @@ nlohmann::json reply_json(const httplib::Result& result, const Endpoint& endpoin
   }
   if (result->body.empty())
     return nlohmann::json::object();
-  nlohmann::json reply = nlohmann::json::parse(result->body, nullptr, false);
-  if (reply.is_discarded()) {
-    throw ClientError("horizond at " + endpoint.url + " answered something that is not JSON");
+  bounded_json::Parsed<nlohmann::json> reply = bounded_json::try_parse(result->body);
+  if (!reply.value) {
+    throw ClientError("horizond at " + endpoint.url + " answered something that is not JSON (" +
+                      reply.failure.message() + ")");
   }
-  return reply;
+  return std::move(*reply.value);
 }
 
 }  // namespace

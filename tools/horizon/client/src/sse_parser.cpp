@@ -4,6 +4,7 @@
 #include <charconv>
 
 #include "horizon/client/event_stream.hpp"
+#include "horizon/json/bounded_parse.hpp"
 
 namespace horizon::client {
 
@@ -25,9 +26,7 @@ std::vector<ServerEvent> SseParser::feed(std::string_view bytes) {
 void SseParser::take_line(std::string_view line, std::vector<ServerEvent>& complete) {
   if (line.empty()) {
     if (has_data_) {
-      event_.data = nlohmann::json::parse(data_, nullptr, false);
-      if (event_.data.is_discarded())
-        event_.data = data_;
+      event_.data = bounded_json::try_parse(data_).value.value_or(nlohmann::json(data_));
       complete.push_back(std::move(event_));
     }
     event_ = ServerEvent{};

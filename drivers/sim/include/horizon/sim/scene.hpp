@@ -175,5 +175,9 @@ Scene load_scene(const std::string& name_or_path);
 
 // Throws std::invalid_argument with the JSON path of the offending value.
 Scene scene_from_json(const nlohmann::json& json, const std::filesystem::path& base_dir = {});
+// A scene file's text, as load_scene reads it: `source` names it in errors,
+// a height image is looked up in `base_dir`. Throws std::invalid_argument.
+Scene parse_scene(const std::string& json_text, const std::string& source,
+                  const std::filesystem::path& base_dir = {});
 
 }  // namespace horizon::sim

@@ -57,4 +57,8 @@ void write_maps_manifest(const std::filesystem::path& folder, const Maps& maps);
 // Reads and verifies a maps folder; throws FormatError listing every problem.
 Maps read_maps(const std::filesystem::path& folder);
 
+// Parses maps.json text (no image access; the maps' images stay empty).
+// Throws FormatError listing every problem.
+Maps parse_maps_manifest(const std::string& json_text);
+
 }  // namespace horizon::pipeline

@@ -2,7 +2,19 @@
 # plus nlohmann-json (through horizon_json, which depends on nothing else) and
 # libcrypto (sha256) in its io (formats) module.
 # It knows nothing of hardware or the daemon.
+
+# The io (formats) module on its own: reading and writing session and maps
+# folders needs none of the image processing, so the fuzz targets of
+# session.json and maps.json (tests/fuzz) build only this.
+file(GLOB_RECURSE HORIZON_PIPELINE_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+add_library(horizon_pipeline_io ${HORIZON_PIPELINE_IO_SOURCES})
+target_include_directories(horizon_pipeline_io PUBLIC include)
+target_link_libraries(horizon_pipeline_io
+  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
+  PRIVATE OpenSSL::Crypto horizon_json horizon_warnings)
+
 file(GLOB_RECURSE HORIZON_PIPELINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER HORIZON_PIPELINE_SOURCES EXCLUDE REGEX "/src/io/")
 # The normals' batch kernels have an AVX2 build on x86-64, chosen at run time
 # when the CPU has it (src/normals_batch.cpp); elsewhere only the baseline.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
@@ -13,8 +25,9 @@ endif()
 add_library(horizon_pipeline ${HORIZON_PIPELINE_SOURCES})
 target_include_directories(horizon_pipeline PUBLIC include)
 target_link_libraries(horizon_pipeline
-  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto Threads::Threads horizon_json horizon_warnings)
+  PUBLIC horizon_pipeline_io opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
+         nlohmann_json::nlohmann_json
+  PRIVATE Threads::Threads horizon_warnings)
 
 # -O3 lets GCC vectorise the per-pixel loops (RelWithDebInfo otherwise builds
 # with -O2): the integration baseline's passes and sweeps here, the loops over

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "mask_value.hpp"
 #include "plane_jacobian.hpp"
 #include "ridge_state_map.hpp"
 #include "rounding.hpp"
@@ -15,7 +16,7 @@
 namespace horizon::pipeline {
 namespace {
 
-constexpr std::uint8_t kOn = 255;
+using detail::kOn;
 constexpr double kMarchStep = 0.5;  // pixels; finer than a pixel so corners are not skipped
 
 using State = detail::RidgeState;

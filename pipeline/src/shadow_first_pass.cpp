@@ -6,10 +6,10 @@
 #include <limits>
 #include <vector>
 
+#include "mask_value.hpp"
+
 namespace horizon::pipeline::detail {
 namespace {
-
-constexpr std::uint8_t kOn = 255;
 
 // n . l for a row of pixels, every pixel, valid or not: the same operations
 // as Work::cosine (lamp_ray, then Vec3f::dot from 0), in a loop without

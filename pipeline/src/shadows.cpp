@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "mask_value.hpp"
 #include "regions.hpp"
 #include "shadow_evidence.hpp"
 #include "shadow_first_pass.hpp"
@@ -19,7 +20,7 @@
 namespace horizon::pipeline {
 namespace {
 
-constexpr std::uint8_t kOn = 255;
+using detail::kOn;
 
 using detail::FirstPassSums;
 using detail::kMedianBins;

@@ -59,7 +59,7 @@ INSTANTIATE_TEST_SUITE_P(
                     "\"geometry\": {\"homography_px_to_mm\": " + std::string(100000, '[') +
                         std::string(100000, ']') + ","},
         HostileCase{"number_1e309", "\"gain\": 1.5", "\"gain\": 1e309"}),
-    [](const ::testing::TestParamInfo<HostileCase>& info) { return info.param.name; });
+    [](const ::testing::TestParamInfo<HostileCase>& param_info) { return param_info.param.name; });
 
 }  // namespace
 }  // namespace horizon::integration

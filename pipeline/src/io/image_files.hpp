@@ -35,6 +35,12 @@ std::optional<cv::Mat> read_image_file(const std::filesystem::path& folder,
 // PNG bytes of `image` with fixed settings, so equal images give equal bytes.
 std::vector<unsigned char> encode_png(const cv::Mat& image);
 
+// An image encoded and checked before anything is written, and where it goes.
+struct EncodedImage {
+  std::string file;  // relative to the folder
+  std::vector<unsigned char> png;
+};
+
 // "16x12 px"
 std::string size_text(const cv::Size& size);
 

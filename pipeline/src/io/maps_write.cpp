@@ -13,10 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct EncodedImage {
-  std::string file;
-  std::vector<unsigned char> png;
-};
+using io_detail::EncodedImage;
 
 // Checks one in-memory map against the declared size and type, then encodes it.
 class MapsEncoder {

@@ -19,10 +19,7 @@ bool is_storable(const cv::Mat& image) {
   return !image.empty() && (image.type() == CV_8UC1 || image.type() == CV_16UC1);
 }
 
-struct EncodedImage {
-  std::string file;
-  std::vector<unsigned char> png;
-};
+using io_detail::EncodedImage;
 
 // Checks what a writer hands over and encodes it, recording problems against
 // the manifest keys or image files they concern.

@@ -133,6 +133,20 @@ TEST(Scene, HostileSceneFilesAreRefusedWithTheirPlace) {
                 "must lie between -1.8e308 and 1.8e308)");
 }
 
+// A scene may come from an API request (POST /sim/scene): a height image that
+// is a device or a pipe, which could block the reader, is refused unread.
+TEST(Scene, AHeightImageMustBeARegularFile) {
+  const horizon::testing::ScratchDir dir("horizon-sim-device");
+  std::ofstream(dir / "scene.json")
+      << R"({"height_image": {"file": "/dev/zero", "mm_per_unit": 1, "pixel_mm": 1}})";
+  EXPECT_EQ(load_error(dir / "scene.json"),
+            "scene.height_image.file: cannot read height image /dev/zero: not a regular file");
+  std::ofstream(dir / "missing.json")
+      << R"({"height_image": {"file": "relief.png", "mm_per_unit": 1, "pixel_mm": 1}})";
+  EXPECT_EQ(load_error(dir / "missing.json"), "scene.height_image.file: cannot read height image " +
+                                                  (dir / "relief.png").string() + ": no such file");
+}
+
 TEST(Scene, EveryPresetFitsTheDefaultView) {
   const PinholeCamera camera;
   for (const std::string& name : preset_names()) {

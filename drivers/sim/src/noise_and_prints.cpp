@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "canvas.hpp"
+#include "overloaded.hpp"
 
 namespace horizon::sim::detail {
 
@@ -64,11 +65,6 @@ void print_blobs(Canvas& canvas, const TextBlobs& text) {
     }
   }
 }
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
 
 }  // namespace
 

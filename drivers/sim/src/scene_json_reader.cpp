@@ -144,6 +144,15 @@ std::vector<Reader> Reader::children(const std::string& key) const {
 
 HeightImage read_height_image(const Reader& in, const std::filesystem::path& base_dir) {
   const std::filesystem::path file = base_dir / in.text("file");
+  // Not a device or a pipe, which could block the reader (a scene may come
+  // from an API request: POST /sim/scene).
+  std::error_code ignored;
+  const std::filesystem::file_status status = std::filesystem::status(file, ignored);
+  if (!std::filesystem::is_regular_file(status)) {
+    in.fail("file",
+            "cannot read height image " + file.string() +
+                (std::filesystem::exists(status) ? ": not a regular file" : ": no such file"));
+  }
   const cv::Mat image = cv::imread(file.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
   if (image.empty()) {
     in.fail("file", "cannot read height image " + file.string());

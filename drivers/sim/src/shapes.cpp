@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "canvas.hpp"
+#include "overloaded.hpp"
 
 namespace horizon::sim::detail {
 
@@ -135,11 +136,6 @@ void paint_pit(Canvas& canvas, const Pit& pit, const Solid& solid) {
       },
       solid.combine, solid.albedo);
 }
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
 
 }  // namespace
 

@@ -18,6 +18,19 @@ if(HORIZON_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The libFuzzer targets of tests/fuzz (the `fuzz` preset, tools/dev fuzz):
+# every library built with coverage feedback for libFuzzer and under ASan and
+# UBSan; only the fuzz executables link libFuzzer's main (-fsanitize=fuzzer).
+option(HORIZON_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(HORIZON_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HORIZON_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # lld links the test executables, heavy with debug information, about three
 # times faster than GNU ld (docs/development.md); tools/dev installs it. The
 # build still works with the system linker where it is absent.
@@ -58,4 +71,7 @@ add_subdirectory(systemd)
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(HORIZON_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

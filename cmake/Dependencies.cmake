@@ -22,6 +22,16 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 # Debian ships cpp-httplib as a compiled library, not header-only.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
+# libFuzzer's runtime comes with clang's compiler-rt (libclang-rt-14-dev), which
+# also ships this header in clang's own include directory: found, so is the
+# runtime. Only the fuzz build (clang) looks.
+if(HORIZON_FUZZ)
+  check_include_file_cxx("fuzzer/FuzzedDataProvider.h" HAVE_LIBFUZZER)
+  if(NOT HAVE_LIBFUZZER)
+    message(FATAL_ERROR "libFuzzer not found: install clang and libclang-rt-14-dev (tools/dev does)")
+  endif()
+endif()
+
 # V4L2 is used through raw ioctls on the kernel's UAPI header.
 check_include_file_cxx("linux/videodev2.h" HAVE_LINUX_VIDEODEV2_H)
 if(NOT HAVE_LINUX_VIDEODEV2_H)

@@ -75,12 +75,12 @@ class StreamIterator {
 // A token quoted in a message: at most 40 bytes (a 10 MB string must not make
 // a 10 MB message) and ASCII only (the message may go into a JSON reply, and
 // the token may hold the very bytes that are not UTF-8).
-std::string shown(const std::string& token, bool keep_end) {
+std::string shown(std::string_view token, bool keep_end) {
   constexpr std::size_t kShown = 40;
-  std::string text = token;
-  if (text.size() > kShown)
-    text = keep_end ? "..." + text.substr(text.size() - (kShown - 3))
-                    : text.substr(0, kShown - 3) + "...";
+  constexpr std::size_t kKept = kShown - 3;  // and "..."
+  std::string text = token.size() <= kShown ? std::string(token)
+                     : keep_end ? "..." + std::string(token.substr(token.size() - kKept))
+                                : std::string(token.substr(0, kKept)) + "...";
   for (char& c : text) {
     if (static_cast<unsigned char>(c) >= 0x80)
       c = '?';

@@ -33,11 +33,16 @@ bool read_integer(const Json& value, const std::string& path, Issues& issues, In
     return false;
   using Limits = std::numeric_limits<Integer>;
   const double low = static_cast<double>(Limits::min());
-  const double high = static_cast<double>(Limits::max());
-  if (number < low || number > high) {
-    const double limit = number < low ? low : high;
-    issues.add(path, std::string(number < low ? "must be at least " : "must be at most ") +
-                         format_number(limit) + ", got " + format_number(number));
+  // The first whole number too large, exactly: max() itself as a double
+  // rounds up to 2^64 for 64 bits, and converting that back is undefined.
+  const double too_large = std::ldexp(1.0, Limits::digits);
+  if (number < low) {
+    issues.add(path, "must be at least " + format_number(low) + ", got " + format_number(number));
+    return false;
+  }
+  if (number >= too_large) {
+    issues.add(path, "must be at most " + std::to_string(Limits::max()) + ", got " +
+                         format_number(number));
     return false;
   }
   if (value.is_number_unsigned())

@@ -188,6 +188,9 @@ INSTANTIATE_TEST_SUITE_P(
              "must be greater than 0, got 0"),
         rule("frames_to_average_zero", kSim, {set("/camera/frames_to_average", 0)},
              "camera.frames_to_average", "must be at least 1, got 0"),
+        rule("frames_to_average_2_to_the_31", kSim,
+             {set("/camera/frames_to_average", 2147483648.0)}, "camera.frames_to_average",
+             "must be at most 2147483647, got 2147483648"),
         rule("response_unknown", kSim, {set("/camera/response", "log")}, "camera.response",
              R"(unknown response "log" (expected "linear", "srgb" or {"gamma": 2.2}))"),
         rule("response_bare_number", kSim, {set("/camera/response", 2.2)}, "camera.response",
@@ -216,6 +219,10 @@ INSTANTIATE_TEST_SUITE_P(
              "unknown noise level \"loud\" (expected none or realistic)"),
         rule("sim_seed_negative", kSim, {set("/camera/sim/seed", -1)}, "camera.sim.seed",
              "must be at least 0, got -1"),
+        // 2^64 was converted to an unsigned 64-bit integer, which is undefined
+        // (found by fuzz_rig_config, UBSan float-cast-overflow).
+        rule("sim_seed_2_to_the_64", kSim, {set("/camera/sim/seed", 18446744073709551616.0)},
+             "camera.sim.seed", "must be at most 18446744073709551615, got 1.84467440737e+19"),
         rule("sim_imbalance_negative", kSim, {set("/camera/sim/lamp_imbalance", -0.1)},
              "camera.sim.lamp_imbalance", "must be at least 0, got -0.1"),
         rule("sim_stray_light_negative", kSim, {set("/camera/sim/stray_light", -0.02)},

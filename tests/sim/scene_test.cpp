@@ -92,6 +92,20 @@ TEST(Scene, JsonErrorsNameThePath) {
   EXPECT_THROW(preset_scene("no-such-scene"), std::invalid_argument);
 }
 
+// An integer beyond an int wrapped silently: 4294967299 layers were 3.
+TEST(Scene, AnIntegerBeyondAnIntIsRefused) {
+  const auto json = nlohmann::json::parse(
+      R"({"solids": [{"type": "layers", "size_mm": [10, 20], "count": 4294967299}]})");
+  try {
+    scene_from_json(json);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "scene.solids[0].count: expected an integer from -2147483648 to 2147483647, got "
+              "4294967299");
+  }
+}
+
 TEST(Scene, HeightPngWithScale) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("horizon-sim-png-" + std::to_string(::getpid()));

@@ -1,5 +1,7 @@
 #include "scene_json_reader.hpp"
 
+#include <cstdint>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
@@ -45,6 +47,16 @@ int Reader::integer(const std::string& key, std::optional<int> fallback) const {
   const nlohmann::json& value = at(key);
   if (!value.is_number_integer()) {
     fail(key, "expected an integer");
+  }
+  // get<int>() would wrap a larger one silently: 4294967299 layers made 3.
+  using Limits = std::numeric_limits<int>;
+  const bool fits = value.is_number_unsigned()
+                        ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(Limits::max())
+                        : value.get<std::int64_t>() >= Limits::min() &&
+                              value.get<std::int64_t>() <= Limits::max();
+  if (!fits) {
+    fail(key, "expected an integer from " + std::to_string(Limits::min()) + " to " +
+                  std::to_string(Limits::max()) + ", got " + value.dump());
   }
   return value.get<int>();
 }

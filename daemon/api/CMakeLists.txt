@@ -11,3 +11,5 @@ target_link_libraries(horizon_daemon_api
 # Asio without its deprecated interfaces; Beast's string views are std::string_view.
 target_compile_definitions(horizon_daemon_api PRIVATE BOOST_ASIO_NO_DEPRECATED
                                                    BOOST_BEAST_USE_STD_STRING_VIEW)
+# Request bodies and stored manifests are parsed with limits (horizon/json).
+target_link_libraries(horizon_daemon_api PRIVATE horizon_json)

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "scratch_dir.hpp"
 #include "sim_test_support.hpp"
 
 namespace horizon::sim {
@@ -91,6 +92,20 @@ TEST(Scene, JsonErrorsNameThePath) {
   EXPECT_THROW(preset_scene("no-such-scene"), std::invalid_argument);
 }
 
+// An integer beyond an int wrapped silently: 4294967299 layers were 3.
+TEST(Scene, AnIntegerBeyondAnIntIsRefused) {
+  const auto json = nlohmann::json::parse(
+      R"({"solids": [{"type": "layers", "size_mm": [10, 20], "count": 4294967299}]})");
+  try {
+    scene_from_json(json);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "scene.solids[0].count: expected an integer from -2147483648 to 2147483647, got "
+              "4294967299");
+  }
+}
+
 TEST(Scene, HeightPngWithScale) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("horizon-sim-png-" + std::to_string(::getpid()));
@@ -105,6 +120,45 @@ TEST(Scene, HeightPngWithScale) {
   EXPECT_NEAR(field.height_at(-15.0, 0.0), 2.0, 1e-4);
   EXPECT_NEAR(field.height_at(15.0, 0.0), 0.0, 1e-4);
   std::filesystem::remove_all(dir);
+}
+
+std::string load_error(const std::filesystem::path& file) {
+  try {
+    load_scene(file.string());
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "(loaded)";
+}
+
+// Nesting 100,000 deep and 1e309 in a scene file (issue 14, defects 4 and 5).
+TEST(Scene, HostileSceneFilesAreRefusedWithTheirPlace) {
+  const horizon::testing::ScratchDir dir("horizon-sim-hostile");
+  std::ofstream(dir / "deep.json") << R"({"solids": [{"type": "box", "size_mm": )"
+                                   << std::string(100000, '[') << std::string(100000, ']') << "}]}";
+  std::ofstream(dir / "huge.json") << R"({"background_albedo": 1e309})";
+  EXPECT_EQ(load_error(dir / "deep.json"),
+            (dir / "deep.json").string() +
+                ": invalid JSON at line 1, column 101: arrays and objects nested deeper than "
+                "64 levels");
+  EXPECT_EQ(load_error(dir / "huge.json"),
+            (dir / "huge.json").string() +
+                ": invalid JSON at line 1, column 23: the number 1e309 is too large (numbers "
+                "must lie between -1.8e308 and 1.8e308)");
+}
+
+// A scene may come from an API request (POST /sim/scene): a height image that
+// is a device or a pipe, which could block the reader, is refused unread.
+TEST(Scene, AHeightImageMustBeARegularFile) {
+  const horizon::testing::ScratchDir dir("horizon-sim-device");
+  std::ofstream(dir / "scene.json")
+      << R"({"height_image": {"file": "/dev/zero", "mm_per_unit": 1, "pixel_mm": 1}})";
+  EXPECT_EQ(load_error(dir / "scene.json"),
+            "scene.height_image.file: cannot read height image /dev/zero: not a regular file");
+  std::ofstream(dir / "missing.json")
+      << R"({"height_image": {"file": "relief.png", "mm_per_unit": 1, "pixel_mm": 1}})";
+  EXPECT_EQ(load_error(dir / "missing.json"), "scene.height_image.file: cannot read height image " +
+                                                  (dir / "relief.png").string() + ": no such file");
 }
 
 TEST(Scene, EveryPresetFitsTheDefaultView) {

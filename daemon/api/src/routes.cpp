@@ -7,8 +7,9 @@ namespace horizon::daemon::api {
 namespace {
 
 // Registered last: a path under /sessions or /calibrations that no route took.
-// httplib decodes %2F before matching, so "..%2F" arrives here as "../" and
-// is refused as an id (400) rather than passing for an unknown route (404).
+// The target is percent-decoded before matching (http_target.cpp), so
+// "..%2F" arrives here as "../" and is refused as an id (400) rather than
+// passing for an unknown route (404).
 ApiReply unmatched(const ApiRequest& request) {
   const std::string& rest = request.captures.at(1);
   const std::string id = rest.substr(0, rest.find('/'));

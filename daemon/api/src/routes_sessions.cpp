@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "horizon/json/bounded_parse.hpp"
 #include "routes_internal.hpp"
 
 namespace horizon::daemon::api::detail {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "horizon/json/bounded_parse.hpp"
+
 namespace horizon::daemon {
 
 namespace {
@@ -48,7 +50,7 @@ void LampLedger::load() {
     return;  // first start: every bulb new
   }
   try {
-    const nlohmann::json json = nlohmann::json::parse(in);
+    const nlohmann::json json = bounded_json::parse(in);
     if (json.at("format") != kFormat) {
       throw std::runtime_error("format is not " + std::string(kFormat));
     }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "horizon/sim/bench.hpp"
+#include "horizon/drivers/hardware_fault.hpp"
 #include "horizon/sim/sim_relay_bank.hpp"
 #include "routes_fixtures.hpp"
 
@@ -65,6 +66,31 @@ TEST(RoutesSim, BadFaultsAreRefusedWithoutApplyingAny) {
   daemon.daemon().sim()->relays->set(1, true);
   EXPECT_TRUE(daemon.daemon().sim()->bench->lamps_lit().at(1));
   daemon.daemon().sim()->relays->set(1, false);
+}
+
+TEST(RoutesSim, AnUnpluggedBoardFailsEverySwitchUntilPluggedBackIn) {
+  DaemonUnderTest daemon;
+  sim::SimRelayBank& relays = *daemon.daemon().sim()->relays;
+  ASSERT_EQ(daemon.post("/sim/faults", R"({"unplug_relays": true})")->status, 200);
+  EXPECT_THROW(relays.set(2, true), drivers::HardwareFault);
+  ASSERT_EQ(daemon.post("/sim/faults", R"({"unplug_relays": false})")->status, 200);
+  relays.set(2, true);
+  EXPECT_TRUE(relays.contacts().at(2));
+  relays.all_off();
+}
+
+TEST(RoutesSim, TheRelayLogKeepsTheLastTenThousandCommands) {
+  DaemonUnderTest daemon;
+  sim::SimRelayBank& relays = *daemon.daemon().sim()->relays;
+  for (int i = 0; i < 6000; ++i) {
+    relays.set(3, true);
+    relays.set(3, false);
+  }
+  const std::vector<sim::RelaySwitch> log = relays.log();
+  ASSERT_EQ(log.size(), sim::SimRelayBank::kLogLimit);
+  EXPECT_TRUE(log.front().on);  // the oldest kept: a switch-on of the loop
+  EXPECT_FALSE(log.back().on);
+  EXPECT_EQ(body_of(daemon.get("/sim/relays"))["log"].size(), sim::SimRelayBank::kLogLimit);
 }
 
 TEST(RoutesSim, TheSceneCanBeChangedToAPreset) {

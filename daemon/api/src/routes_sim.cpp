@@ -77,6 +77,8 @@ ApiReply inject_faults(const RouteContext& context, const ApiRequest& request) {
       }
       if (value.get<bool>()) {
         apply.emplace_back([&sim] { sim.relays->unplug(); });
+      } else {
+        apply.emplace_back([&sim] { sim.relays->plug_in(); });
       }
     }
   }

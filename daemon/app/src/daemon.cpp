@@ -244,6 +244,10 @@ Sequencer& Daemon::sequencer() {
   return *parts_->sequencer;
 }
 
+api::HttpServer& Daemon::http() {
+  return *parts_->http;
+}
+
 const api::SimControls* Daemon::sim() const {
   return parts_->sim ? &*parts_->sim : nullptr;
 }

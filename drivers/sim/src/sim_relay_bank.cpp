@@ -143,6 +143,9 @@ void SimRelayBank::apply(int channel, bool on) {
     contacts_[static_cast<std::size_t>(channel)] = on;
   }
   log_.push_back({std::chrono::steady_clock::now(), channel, on, applied});
+  if (log_.size() > kLogLimit) {
+    log_.pop_front();
+  }
 }
 
 void SimRelayBank::set(int channel, bool on) {
@@ -180,7 +183,7 @@ std::string SimRelayBank::describe() const {
 
 std::vector<RelaySwitch> SimRelayBank::log() const {
   const std::lock_guard lock(mutex_);
-  return log_;
+  return {log_.begin(), log_.end()};
 }
 
 std::vector<bool> SimRelayBank::contacts() const {
@@ -212,6 +215,11 @@ void SimRelayBank::repair(int channel) {
 void SimRelayBank::unplug() {
   const std::lock_guard lock(mutex_);
   unplugged_ = true;
+}
+
+void SimRelayBank::plug_in() {
+  const std::lock_guard lock(mutex_);
+  unplugged_ = false;
 }
 
 }  // namespace horizon::sim

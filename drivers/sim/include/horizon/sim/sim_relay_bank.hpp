@@ -5,6 +5,8 @@
 // hardware: a new process reads it and sees the lamps a killed one left on.
 
 #include <chrono>
+#include <cstddef>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -42,6 +44,9 @@ class SimRelayBank final : public drivers::RelayBank {
   std::optional<std::vector<bool>> read_back() override;
   std::string describe() const override;
 
+  // The last kLogLimit commands, oldest first (a sim daemon can run for
+  // weeks as a demo; its log must not grow without bound).
+  static constexpr std::size_t kLogLimit = 10000;
   std::vector<RelaySwitch> log() const;
   std::vector<bool> contacts() const;  // the physical state
 
@@ -52,6 +57,8 @@ class SimRelayBank final : public drivers::RelayBank {
   void repair(int channel);
   // The board vanishes from the bus: every call throws HardwareFault DeviceGone.
   void unplug();
+  // ... and is plugged back in, its contacts as they were.
+  void plug_in();
 
  private:
   void check_channel(int channel) const;
@@ -65,7 +72,7 @@ class SimRelayBank final : public drivers::RelayBank {
   std::shared_ptr<SimBench> bench_;
   mutable std::mutex mutex_;
   std::vector<bool> contacts_;
-  std::vector<RelaySwitch> log_;
+  std::deque<RelaySwitch> log_;
   std::set<int> stuck_;
   std::set<int> dead_lamps_;
   bool unplugged_ = false;

@@ -72,6 +72,8 @@ class Daemon {
 
   int port() const;
   Sequencer& sequencer();
+  // The API with every route (its offline exchange serves the HTTP fuzz target).
+  api::HttpServer& http();
   // Set on a sim rig (its bench, relays and camera), null otherwise.
   const api::SimControls* sim() const;
   const RecoveryReport& recovery() const;

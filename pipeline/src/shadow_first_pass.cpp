@@ -185,7 +185,7 @@ void bins_of_row(int width, const float* __restrict ratio, const std::uint8_t* _
                                  (attached[col] == 0) & !((v < 0.0) | (v >= top));
     // Only values in [0, top) are converted (a NaN as 0: bin 0, as cvFloor
     // gives it), so t >= 0 and truncation is cvFloor.
-    const double inside = (v >= 0.0) & (v < top) ? v : 0.0;
+    const double inside = ((v >= 0.0) & (v < top)) ? v : 0.0;
     const int truncated = static_cast<int>(inside * scale);
     const int bin = truncated > bins - 1 ? bins - 1 : truncated;
     out[col] = counted ? bin : bins;

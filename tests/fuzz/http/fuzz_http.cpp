@@ -29,6 +29,8 @@
 #include <thread>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
 #include "horizon/daemon/app/daemon.hpp"
 #include "horizon/daemon/sequencer.hpp"
 #include "horizon/drivers/sim_rig.hpp"
@@ -227,6 +229,8 @@ bool deletes_a_seed(std::string_view text) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  // The daemon's log would be most of the run's time and hide libFuzzer's.
+  spdlog::set_level(spdlog::level::off);
   bench = new Bench();
   std::atexit([] { delete bench; });
   return 0;

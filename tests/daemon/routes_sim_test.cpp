@@ -7,8 +7,8 @@
 #include <atomic>
 #include <thread>
 
-#include "horizon/sim/bench.hpp"
 #include "horizon/drivers/hardware_fault.hpp"
+#include "horizon/sim/bench.hpp"
 #include "horizon/sim/sim_relay_bank.hpp"
 #include "routes_fixtures.hpp"
 

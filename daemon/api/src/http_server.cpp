@@ -9,10 +9,10 @@
 #include <sstream>
 #include <thread>
 
+#include "horizon/json/bounded_parse.hpp"
 #include "http_connection.hpp"
 #include "http_wire.hpp"
 #include "http_workers.hpp"
-#include "horizon/json/bounded_parse.hpp"
 
 namespace horizon::daemon::api {
 

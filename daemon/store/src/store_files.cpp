@@ -85,7 +85,20 @@ Bytes read_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
     io_failure("cannot open", file, errno);
-  Bytes bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // In blocks, not through istreambuf_iterator: an image is megabytes, and a
+  // session links every calibration image, each read whole to check its hash.
+  constexpr std::size_t kBlock = 1 << 16;
+  Bytes bytes;
+  std::error_code size_error;
+  const std::uintmax_t size = fs::file_size(file, size_error);
+  if (!size_error)
+    bytes.reserve(static_cast<std::size_t>(size) + kBlock);  // the last read's block fits
+  while (in) {
+    const std::size_t used = bytes.size();
+    bytes.resize(used + kBlock);
+    in.read(reinterpret_cast<char*>(bytes.data() + used), static_cast<std::streamsize>(kBlock));
+    bytes.resize(used + static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad())
     io_failure("cannot read", file, errno);
   return bytes;

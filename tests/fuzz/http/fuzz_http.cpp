@@ -13,8 +13,10 @@
 // told to be off. Inputs stay independent: a started job is cancelled and its
 // record deleted, and the sim faults a request injected are repaired.
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -28,8 +30,6 @@
 #include <string_view>
 #include <thread>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "horizon/daemon/app/daemon.hpp"
 #include "horizon/daemon/sequencer.hpp"
@@ -52,7 +52,8 @@ namespace fs = std::filesystem;
 }
 
 fs::path scratch_folder() {
-  const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
+  const fs::path base =
+      fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
   std::string pattern = (base / "horizon-fuzz-http-XXXXXX").string();
   if (mkdtemp(pattern.data()) == nullptr) {
     fail("cannot create a scratch folder in " + base.string());
@@ -64,8 +65,8 @@ fs::path scratch_folder() {
 horizon::config::RigConfig small_rig(const fs::path& dir) {
   horizon::config::RigConfig rig = horizon::drivers::default_sim_rig_config();
   auto& camera = std::get<horizon::config::SimCamera>(rig.camera.params);
-  camera.width = 320;
-  camera.height = 240;
+  camera.width = 160;
+  camera.height = 120;
   camera.latency_ms = 0.0;
   rig.camera.exposure_us = 2000.0;
   rig.timing.lamp_settle_ms = 10;
@@ -164,8 +165,8 @@ void check_reply(std::string_view reply) {
   if (body.is_discarded()) {
     fail("a JSON reply that is not JSON", reply);
   }
-  if (status >= 400 && !(body.is_object() && body.value("code", "") != "" &&
-                         body.value("message", "") != "")) {
+  if (status >= 400 &&
+      !(body.is_object() && body.value("code", "") != "" && body.value("message", "") != "")) {
     fail("an error without its code and message", reply);
   }
 }
@@ -175,7 +176,8 @@ void check_reply(std::string_view reply) {
 void check_lamps_told_off() {
   const std::vector<horizon::sim::RelaySwitch> log = bench->relays().log();
   std::set<int> seen;
-  for (auto entry = log.rbegin(); entry != log.rend(); ++entry) {
+  const std::size_t channels = static_cast<std::size_t>(bench->relays().channel_count());
+  for (auto entry = log.rbegin(); entry != log.rend() && seen.size() < channels; ++entry) {
     if (seen.insert(entry->channel).second && entry->on) {
       fail("lamp channel " + std::to_string(entry->channel) + " was left on");
     }
@@ -217,13 +219,34 @@ void reseed_if_deleted() {
   }
 }
 
+// The request line with %XX escapes decoded, as the routes see its path.
+std::string decoded_request_line(std::string_view text) {
+  text = text.substr(0, text.find('\n'));
+  std::string line;
+  for (std::size_t at = 0; at < text.size(); ++at) {
+    const auto hex = [&](std::size_t i) {
+      return i < text.size() && std::isxdigit(static_cast<unsigned char>(text[i])) != 0;
+    };
+    if (text[at] == '%' && hex(at + 1) && hex(at + 2)) {
+      line += static_cast<char>(std::stoi(std::string(text.substr(at + 1, 2)), nullptr, 16));
+      at += 2;
+    } else {
+      line += text[at];
+    }
+  }
+  return line;
+}
+
 bool deletes_a_seed(std::string_view text) {
   while (text.starts_with("\r") || text.starts_with("\n")) {
     text.remove_prefix(1);
   }
-  return text.starts_with("DELETE") &&
-         (text.find(bench->session_id) != std::string_view::npos ||
-          text.find(bench->calibration_id) != std::string_view::npos);
+  if (!text.starts_with("DELETE")) {
+    return false;
+  }
+  const std::string line = decoded_request_line(text);
+  return line.find(bench->session_id) != std::string::npos ||
+         line.find(bench->calibration_id) != std::string::npos;
 }
 
 }  // namespace

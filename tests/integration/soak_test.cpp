@@ -146,6 +146,16 @@ Siege start_siege(const Plan& plan, int port) {
       siege.streams.back().send("GET /events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
     }
   }
+  // The session's requests come once the siege holds, each stream answered
+  // (its events or its refusal) and the crowd in place: a request racing the
+  // attackers' first burst from its own address may be closed unread by the
+  // bound on one client's connections (docs/reliability.md, "What is not covered").
+  for (const horizon::testing::RawConnection& stream : siege.streams) {
+    stream.answered_within(5s);
+  }
+  if (siege.crowd) {
+    siege.crowd->wait_rounds(2, 5s);
+  }
   return siege;
 }
 

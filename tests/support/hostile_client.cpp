@@ -161,6 +161,14 @@ std::optional<milliseconds> RawConnection::time_until_closed(milliseconds wait) 
   return milliseconds(0);
 }
 
+bool RawConnection::answered_within(milliseconds wait) const {
+  if (fd_ < 0) {
+    return false;
+  }
+  pollfd poll_fd{fd_, POLLIN, 0};
+  return ::poll(&poll_fd, 1, static_cast<int>(wait.count())) > 0;
+}
+
 void RawConnection::close() {
   if (fd_ >= 0) {
     ::close(fd_);
@@ -217,6 +225,17 @@ SlowCrowd::~SlowCrowd() {
   thread_.request_stop();
 }
 
+bool SlowCrowd::wait_rounds(int rounds, milliseconds wait) const {
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  while (rounds_ < rounds) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return false;
+    }
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  return true;
+}
+
 void SlowCrowd::run(std::stop_token stop) {
   struct Client {
     int fd = -1;
@@ -248,6 +267,7 @@ void SlowCrowd::run(std::stop_token stop) {
       open += client.fd >= 0 ? 1 : 0;
     }
     open_ = open;
+    ++rounds_;
     std::this_thread::sleep_for(tick);
   }
   for (const Client& client : clients) {

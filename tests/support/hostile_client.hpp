@@ -36,6 +36,8 @@ class RawConnection {
   // How long until the peer closes its side (read returns 0 or an error),
   // reading and dropping whatever arrives; nullopt when `wait` passes first.
   std::optional<std::chrono::milliseconds> time_until_closed(std::chrono::milliseconds wait);
+  // Whether the peer sent something (or closed) within `wait`; reads nothing.
+  bool answered_within(std::chrono::milliseconds wait) const;
   void close();
 
  private:
@@ -75,6 +77,9 @@ class SlowCrowd {
   int closed_by_server() const { return closed_by_server_; }
   // Connections open now.
   int open() const { return open_; }
+  // Waits until every client has had `rounds` turns (connected, or tried to,
+  // and sent its next byte); false when `wait` passes first.
+  bool wait_rounds(int rounds, std::chrono::milliseconds wait) const;
 
  private:
   void run(std::stop_token stop);
@@ -85,6 +90,7 @@ class SlowCrowd {
   std::chrono::milliseconds interval_;
   std::atomic<int> closed_by_server_{0};
   std::atomic<int> open_{0};
+  std::atomic<int> rounds_{0};
   std::jthread thread_;
 };
 

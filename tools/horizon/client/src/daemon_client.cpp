@@ -1,5 +1,6 @@
 #include "horizon/client/daemon_client.hpp"
 
+#include <chrono>
 #include <string>
 
 #include "horizon/json/bounded_parse.hpp"
@@ -55,6 +56,10 @@ struct DaemonClient::Http {
 
 namespace {
 
+// A connection lost sooner than this after the request was sent was closed by
+// horizond before it read the request, not in the middle of serving it.
+constexpr std::chrono::seconds kClosedAtOnce{1};
+
 nlohmann::json reply_json(const httplib::Result& result, const Endpoint& endpoint) {
   if (!result)
     detail::throw_transport_error(endpoint, result.error());
@@ -81,7 +86,20 @@ DaemonClient::DaemonClient(Endpoint endpoint)
 DaemonClient::~DaemonClient() = default;
 
 nlohmann::json DaemonClient::get(const std::string& path) {
-  return reply_json(http_->client->Get(path.c_str()), endpoint_);
+  const auto sent = std::chrono::steady_clock::now();
+  httplib::Result result = http_->client->Get(path.c_str());
+  // A GET changes nothing, so one whose connection horizond closed at once,
+  // unread (a kept-alive connection it had just let go, or a burst of
+  // connections from this address beyond its bound: docs/reliability.md), is
+  // sent once more. A slow failure (a read timeout) is not: it would only
+  // double the wait on a daemon that hangs.
+  const bool closed_at_once =
+      !result &&
+      (result.error() == httplib::Error::Read || result.error() == httplib::Error::Write) &&
+      std::chrono::steady_clock::now() - sent < kClosedAtOnce;
+  if (closed_at_once)
+    result = http_->client->Get(path.c_str());
+  return reply_json(result, endpoint_);
 }
 
 nlohmann::json DaemonClient::post(const std::string& path, const nlohmann::json& body) {

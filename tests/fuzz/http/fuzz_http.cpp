@@ -40,7 +40,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using horizon::daemon::Daemon;
-using horizon::daemon::JobKind;
 using horizon::daemon::Sequencer;
 using horizon::daemon::SequencerStatus;
 namespace fs = std::filesystem;
@@ -184,21 +183,30 @@ void check_lamps_told_off() {
   }
 }
 
+// Removes every record but the seeds: a job the request started, cancelled
+// or ended by itself. Calibration sets have no DELETE route (they are the
+// bench's history), and thousands of them would make every listing slower
+// until the inputs timed out.
+void forget_new_records() {
+  const fs::path state = bench->dir / "state";
+  for (const char* kind : {"sessions", "calibrations"}) {
+    std::error_code error;
+    for (const fs::directory_entry& record : fs::directory_iterator(state / kind, error)) {
+      const std::string id = record.path().filename().string();
+      if (id != bench->session_id && id != bench->calibration_id) {
+        fs::remove_all(record.path(), error);
+      }
+    }
+  }
+}
+
 // Cancels the job a request started and deletes its record; repairs faults.
 void restore() {
   Sequencer& sequencer = bench->daemon->sequencer();
-  if (sequencer.cancel()) {
-    if (!sequencer.wait_idle(10s)) {
-      fail("a cancelled job did not stop within 10 s");
-    }
-    const SequencerStatus status = sequencer.status();
-    const bool session = status.last_job->kind != JobKind::Calibration;
-    const std::string& id = status.last_job->id;
-    if (id != bench->session_id && id != bench->calibration_id) {
-      bench->daemon->http().exchange_offline(
-          request("DELETE", (session ? "/sessions/" : "/calibrations/") + id));
-    }
+  if (sequencer.cancel() && !sequencer.wait_idle(10s)) {
+    fail("a cancelled job did not stop within 10 s");
   }
+  forget_new_records();
   check_lamps_told_off();
   horizon::sim::SimRelayBank& relays = bench->relays();
   relays.plug_in();

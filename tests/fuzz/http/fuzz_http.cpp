@@ -10,8 +10,9 @@
 // response; its status is not 500 (an exception no route expected); a JSON
 // reply is valid JSON and an error names its code and says why; and once the
 // harness has cancelled whatever job the request started, every lamp was last
-// told to be off. Inputs stay independent: a started job is cancelled and its
-// record deleted, and the sim faults a request injected are repaired.
+// told to be off. Inputs stay independent: a started job is cancelled, every
+// record but the seeds is removed, and the sim faults a request injected are
+// repaired.
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -200,7 +201,7 @@ void forget_new_records() {
   }
 }
 
-// Cancels the job a request started and deletes its record; repairs faults.
+// Cancels the job a request started, removes new records, repairs faults.
 void restore() {
   Sequencer& sequencer = bench->daemon->sequencer();
   if (sequencer.cancel() && !sequencer.wait_idle(10s)) {

@@ -150,6 +150,28 @@ TEST(SimRelayBank, StuckRelayShowsInReadBack) {
   EXPECT_FALSE(relays.read_back().value()[3]);
 }
 
+// What a channel was told, apart from where its contacts are: a welded
+// relay told off is commanded off with its contacts still closed; a board
+// restarted over a state file starts from what the file says.
+TEST(SimRelayBank, CommandedIsWhatEachChannelWasLastTold) {
+  const ScratchDir dir;
+  const auto file = dir.path() / "relays.json";
+  SimRelayBank relays({8, file, {}});
+  EXPECT_EQ(relays.commanded(), std::vector<bool>(8, false));
+  relays.set(3, true);
+  relays.set(5, true);
+  relays.stick(3);
+  relays.set(3, false);
+  std::vector<bool> expected(8, false);
+  expected[5] = true;
+  EXPECT_EQ(relays.commanded(), expected);
+  EXPECT_TRUE(relays.contacts()[3]) << "welded contacts stay closed";
+  expected[3] = true;
+  EXPECT_EQ(SimRelayBank({8, file, {}}).commanded(), expected) << "as the state file left it";
+  relays.all_off();
+  EXPECT_EQ(relays.commanded(), std::vector<bool>(8, false));
+}
+
 TEST(SimRelayBank, DeadLampSwitchesButStaysDark) {
   auto bench = small_bench();
   bench->place(Target::WhiteReference);

@@ -90,6 +90,7 @@ SimRelayBank::SimRelayBank(SimRelayParams params, std::shared_ptr<SimBench> benc
     }
   }
   load_state();
+  commanded_ = contacts_;
   drive_lamps();
 }
 
@@ -142,6 +143,7 @@ void SimRelayBank::apply(int channel, bool on) {
   if (applied) {
     contacts_[static_cast<std::size_t>(channel)] = on;
   }
+  commanded_[static_cast<std::size_t>(channel)] = on;
   log_.push_back({std::chrono::steady_clock::now(), channel, on, applied});
   if (log_.size() > kLogLimit) {
     log_.pop_front();
@@ -189,6 +191,11 @@ std::vector<RelaySwitch> SimRelayBank::log() const {
 std::vector<bool> SimRelayBank::contacts() const {
   const std::lock_guard lock(mutex_);
   return contacts_;
+}
+
+std::vector<bool> SimRelayBank::commanded() const {
+  const std::lock_guard lock(mutex_);
+  return commanded_;
 }
 
 void SimRelayBank::stick(int channel) {

@@ -26,7 +26,6 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -132,10 +131,6 @@ void replace_all(std::string& text, std::string_view from, const std::string& to
   }
 }
 
-std::string request(const std::string& method, const std::string& target) {
-  return method + " " + target + " HTTP/1.1\r\nHost: localhost\r\nContent-Length: 0\r\n\r\n";
-}
-
 int status_of(std::string_view reply) {
   return std::atoi(std::string(reply.substr(9, 3)).c_str());
 }
@@ -174,12 +169,10 @@ void check_reply(std::string_view reply) {
 // Every channel was last commanded off (a stuck relay may still hold its
 // contacts; the guard reports that, and no software can do better).
 void check_lamps_told_off() {
-  const std::vector<horizon::sim::RelaySwitch> log = bench->relays().log();
-  std::set<int> seen;
-  const std::size_t channels = static_cast<std::size_t>(bench->relays().channel_count());
-  for (auto entry = log.rbegin(); entry != log.rend() && seen.size() < channels; ++entry) {
-    if (seen.insert(entry->channel).second && entry->on) {
-      fail("lamp channel " + std::to_string(entry->channel) + " was left on");
+  const std::vector<bool> commanded = bench->relays().commanded();
+  for (std::size_t channel = 0; channel < commanded.size(); ++channel) {
+    if (commanded[channel]) {
+      fail("lamp channel " + std::to_string(channel) + " was left on");
     }
   }
 }
@@ -216,14 +209,12 @@ void restore() {
   }
 }
 
-// A seed record deleted (by an id the harness did not recognise, e.g.
-// percent-encoded) is captured again, so later inputs still reach it.
+// A seed record deleted (by an id the harness did not recognise) is captured
+// again, so later inputs still reach it.
 void reseed_if_deleted() {
-  const auto exists = [](const std::string& target) {
-    return status_of(bench->daemon->http().exchange_offline(request("GET", target))) == 200;
-  };
-  if (!exists("/calibrations/" + bench->calibration_id) ||
-      !exists("/sessions/" + bench->session_id)) {
+  const fs::path state = bench->dir / "state";
+  if (!fs::exists(state / "calibrations" / bench->calibration_id) ||
+      !fs::exists(state / "sessions" / bench->session_id)) {
     bench->seed();
   }
 }

@@ -49,6 +49,9 @@ class SimRelayBank final : public drivers::RelayBank {
   static constexpr std::size_t kLogLimit = 10000;
   std::vector<RelaySwitch> log() const;
   std::vector<bool> contacts() const;  // the physical state
+  // What each channel was last told (a stuck relay's contacts may differ);
+  // as the state file left it until the first command.
+  std::vector<bool> commanded() const;
 
   // Faults. A stuck relay keeps its contacts where they are whatever it is told
   // (read_back shows it); a dead lamp switches but never lights.
@@ -72,6 +75,7 @@ class SimRelayBank final : public drivers::RelayBank {
   std::shared_ptr<SimBench> bench_;
   mutable std::mutex mutex_;
   std::vector<bool> contacts_;
+  std::vector<bool> commanded_;
   std::deque<RelaySwitch> log_;
   std::set<int> stuck_;
   std::set<int> dead_lamps_;

@@ -153,7 +153,7 @@ TEST(SimRelayBank, StuckRelayShowsInReadBack) {
 // What a channel was told, apart from where its contacts are: a welded
 // relay told off is commanded off with its contacts still closed; a board
 // restarted over a state file starts from what the file says.
-TEST(SimRelayBank, CommandedIsWhatEachChannelWasLastTold) {
+TEST(SimRelayBank, CommandedIsWhatEachChannelWasLastToldWhateverTheLog) {
   const ScratchDir dir;
   const auto file = dir.path() / "relays.json";
   SimRelayBank relays({8, file, {}});
@@ -170,6 +170,11 @@ TEST(SimRelayBank, CommandedIsWhatEachChannelWasLastTold) {
   EXPECT_EQ(SimRelayBank({8, file, {}}).commanded(), expected) << "as the state file left it";
   relays.all_off();
   EXPECT_EQ(relays.commanded(), std::vector<bool>(8, false));
+  relays.set(5, true);
+  relays.clear_log();
+  EXPECT_TRUE(relays.log().empty());
+  EXPECT_TRUE(relays.commanded()[5]) << "a cleared log forgets nothing else";
+  EXPECT_TRUE(relays.contacts()[5]);
 }
 
 TEST(SimRelayBank, DeadLampSwitchesButStaysDark) {

@@ -188,6 +188,11 @@ std::vector<RelaySwitch> SimRelayBank::log() const {
   return {log_.begin(), log_.end()};
 }
 
+void SimRelayBank::clear_log() {
+  const std::lock_guard lock(mutex_);
+  log_.clear();
+}
+
 std::vector<bool> SimRelayBank::contacts() const {
   const std::lock_guard lock(mutex_);
   return contacts_;

@@ -203,6 +203,7 @@ void restore() {
   forget_new_records();
   check_lamps_told_off();
   horizon::sim::SimRelayBank& relays = bench->relays();
+  relays.clear_log();  // else GET /sim/relays grows to 10,000 switches over a run
   relays.plug_in();
   for (int channel = 0; channel < relays.channel_count(); ++channel) {
     relays.repair(channel);

@@ -48,6 +48,7 @@ class SimRelayBank final : public drivers::RelayBank {
   // weeks as a demo; its log must not grow without bound).
   static constexpr std::size_t kLogLimit = 10000;
   std::vector<RelaySwitch> log() const;
+  void clear_log();  // a fresh log (between a fuzzer's inputs, say); nothing else changes
   std::vector<bool> contacts() const;  // the physical state
   // What each channel was last told (a stuck relay's contacts may differ);
   // as the state file left it until the first command.

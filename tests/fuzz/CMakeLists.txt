@@ -17,3 +17,5 @@ horizon_fuzz_target(session_json horizon_pipeline_io)
 horizon_fuzz_target(maps_json horizon_pipeline_io)
 horizon_fuzz_target(scene_json horizon_sim)
 horizon_fuzz_target(http horizon_daemon_app spdlog::spdlog)
+# The harness decodes a DELETE's path with the HTTP layer's own percent_decode.
+target_include_directories(fuzz_http PRIVATE ${PROJECT_SOURCE_DIR}/daemon/api/src)

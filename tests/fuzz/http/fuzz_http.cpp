@@ -17,7 +17,6 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -26,6 +25,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -35,6 +35,7 @@
 #include "horizon/daemon/sequencer.hpp"
 #include "horizon/drivers/sim_rig.hpp"
 #include "horizon/sim/sim_relay_bank.hpp"
+#include "http_target.hpp"
 
 namespace {
 
@@ -220,24 +221,6 @@ void reseed_if_deleted() {
   }
 }
 
-// The request line with %XX escapes decoded, as the routes see its path.
-std::string decoded_request_line(std::string_view text) {
-  text = text.substr(0, text.find('\n'));
-  std::string line;
-  for (std::size_t at = 0; at < text.size(); ++at) {
-    const auto hex = [&](std::size_t i) {
-      return i < text.size() && std::isxdigit(static_cast<unsigned char>(text[i])) != 0;
-    };
-    if (text[at] == '%' && hex(at + 1) && hex(at + 2)) {
-      line += static_cast<char>(std::stoi(std::string(text.substr(at + 1, 2)), nullptr, 16));
-      at += 2;
-    } else {
-      line += text[at];
-    }
-  }
-  return line;
-}
-
 bool deletes_a_seed(std::string_view text) {
   while (text.starts_with("\r") || text.starts_with("\n")) {
     text.remove_prefix(1);
@@ -245,9 +228,12 @@ bool deletes_a_seed(std::string_view text) {
   if (!text.starts_with("DELETE")) {
     return false;
   }
-  const std::string line = decoded_request_line(text);
-  return line.find(bench->session_id) != std::string::npos ||
-         line.find(bench->calibration_id) != std::string::npos;
+  // The request line as the routes see its path (a malformed escape is
+  // refused before any route runs).
+  const std::optional<std::string> line =
+      horizon::daemon::api::wire::percent_decode(text.substr(0, text.find('\n')), false);
+  return line && (line->find(bench->session_id) != std::string::npos ||
+                  line->find(bench->calibration_id) != std::string::npos);
 }
 
 }  // namespace

@@ -45,6 +45,7 @@ struct FitLimits {
   float shadow_fraction;  // NormalParams, as floats
   float shadow_ratio;
   float min_cosine;
+  float highlight_ratio;
 };
 
 struct LampPosition {
@@ -63,8 +64,9 @@ struct BatchKernels {
   // equations and their inverse by cofactors.
   void (*fit_used_lamps)(PixelBatch& batch);
   // The used lamp that most contradicts the fit: the first seen at a grazing
-  // angle, else the darkest relative to its leave-one-out prediction (from
-  // the fit's leverage) if below shadow_ratio.
+  // angle, else, of those below shadow_ratio or above highlight_ratio of
+  // their leave-one-out prediction (from the fit's leverage), the farthest
+  // from it as a factor either way.
   void (*find_worst_lamps)(PixelBatch& batch, const FitLimits& limits);
   // The outputs of each pixel's fit (g, used) into nx ... residual.
   void (*finish_fits)(PixelBatch& batch);

@@ -110,10 +110,13 @@ void fit_used_lamps(PixelBatch& b) {
   }
 }
 
-// A lamp seen at a grazing angle wins (the first such); otherwise the lowest
-// ratio of observed to leave-one-out prediction below the limit, so a
-// shadowed lamp cannot hide by pulling the fit toward itself. A lamp no
-// other lamp constrains (leverage near 1) is never the darkest.
+// A lamp seen at a grazing angle wins (the first such); otherwise, of the
+// lamps whose ratio of observed to leave-one-out prediction is below the
+// shadow limit (a shadow) or above the highlight limit (a specular glint),
+// the one farthest from its prediction, as a factor either way: a shadowed
+// lamp cannot hide by pulling the fit toward itself, and a glint, which pulls
+// the fit toward its lamp so that the opposite lamps look dark, goes before
+// them. A lamp no other lamp constrains (leverage near 1) is never chosen.
 void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
   const int n = b.size;
   for (int i = 0; i < n; ++i) {
@@ -123,8 +126,8 @@ void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
     const float m_yy = b.inverse[3][i], m_yz = b.inverse[4][i], m_zz = b.inverse[5][i];
     const float grazing = limits.min_cosine * norm_of(gx, gy, gz);
     std::int32_t first_grazing = -1;
-    std::int32_t darkest = -1;
-    float darkest_ratio = limits.shadow_ratio;
+    std::int32_t farthest = -1;
+    float farthest_factor = 1.0f;
 #pragma GCC unroll 8
     for (int k = 0; k < kMaxLamps; ++k) {
       const float x = b.lx[k][i], y = b.ly[k][i], z = b.lz[k][i], v = b.value[k][i];
@@ -137,12 +140,16 @@ void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
                              2.0f * (m_xy * x * y + m_xz * x * z + m_yz * y * z);
       const float by_others = v - (v - predicted) / (1.0f - leverage);
       const float ratio = v / by_others;
-      const bool darker =
-          (in_fit & !(leverage > 0.99f) & (by_others > 0.0f) & (ratio < darkest_ratio)) != 0;
-      darkest_ratio = darker ? ratio : darkest_ratio;
-      darkest = darker ? k : darkest;
+      const std::int32_t dark = ratio < limits.shadow_ratio;
+      const std::int32_t bright = ratio > limits.highlight_ratio;
+      // How many times off the prediction (+inf for a black value).
+      const float factor = dark != 0 ? by_others / v : ratio;
+      const bool farther = (in_fit & !(leverage > 0.99f) & (by_others > 0.0f) & (dark | bright) &
+                            (factor > farthest_factor)) != 0;
+      farthest_factor = farther ? factor : farthest_factor;
+      farthest = farther ? k : farthest;
     }
-    b.worst[i] = first_grazing >= 0 ? first_grazing : darkest;
+    b.worst[i] = first_grazing >= 0 ? first_grazing : farthest;
   }
 }
 

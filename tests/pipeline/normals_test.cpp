@@ -114,6 +114,32 @@ TEST(PhotometricStereo, PartialShadowAtHalfBrightnessIsDroppedToo) {
   EXPECT_EQ(maps.lamps_used.at<uchar>(20, 20), 7);
 }
 
+TEST(PhotometricStereo, SpecularHighlightsAreDroppedLikeShadows) {
+  Captured c = capture({160, 120});
+  // A glint under lamp SE on the bump (4 x the diffuse value, as a polished
+  // surface shows near the mirror direction), a weaker one under W on the
+  // plane in a corner, and a shadow under N overlapping the first.
+  const cv::Rect glint(60, 40, 30, 30), weak_glint(0, 95, 25, 25), shadow(75, 50, 30, 30);
+  c.corrected[3].value(glint) *= 4.0;
+  c.corrected[6].value(weak_glint) *= 1.8;
+  c.corrected[0].value(shadow) *= 0.05;
+  const NormalMaps maps = estimate_normals(c.corrected, c.lamps, c.h);
+  EXPECT_LT(max_angle_error(maps, c.scene), 0.05);
+  EXPECT_EQ(maps.lamp_bits.at<uchar>(45, 65) & (1 << 3), 0);   // SE's glint
+  EXPECT_EQ(maps.lamp_bits.at<uchar>(110, 10) & (1 << 6), 0);  // W's glint
+  EXPECT_EQ(maps.lamp_bits.at<uchar>(60, 85), 0b11110110);     // N shadowed, SE glinting
+  EXPECT_EQ(maps.lamp_bits.at<uchar>(100, 150), 0xff);         // untouched: every lamp
+}
+
+TEST(PhotometricStereo, ABrighterLampWithinTheLimitIsKept) {
+  Captured c = capture({40, 30});
+  // 30 % above Lambert's law (interreflection in a hollow, a slight sheen):
+  // inside highlight_ratio, so still evidence of n . l.
+  c.corrected[5].value *= 1.3;
+  const NormalMaps maps = estimate_normals(c.corrected, c.lamps, c.h);
+  EXPECT_EQ(cv::countNonZero(maps.lamps_used != 8), 0);
+}
+
 TEST(PhotometricStereo, FewerThanThreeLampsLeavesNoNormal) {
   Captured c = capture({40, 30});
   for (int k = 0; k < 6; ++k)
@@ -187,13 +213,14 @@ std::unique_ptr<detail::PixelBatch> fitted_batch(const detail::BatchKernels& ker
     for (int k = 0; k < detail::kMaxLamps; ++k) {
       const float shading = n[0] * b.lx[k][i] + n[1] * b.ly[k][i] + n[2] * b.lz[k][i];
       const float noise = 1.0f + 0.02f * uniform(random);
-      const bool shadowed = uniform(random) > 0.8f;
-      b.value[k][i] = albedo * std::max(shading, 0.0f) * noise * (shadowed ? 0.3f : 1.0f);
+      const float state = uniform(random);
+      const float departure = state > 0.8f ? 0.3f : state < -0.9f ? 3.0f : 1.0f;  // shadow, glint
+      b.value[k][i] = albedo * std::max(shading, 0.0f) * noise * departure;
       if (uniform(random) > -0.9f)
         b.usable[i] |= 1u << k;
     }
   }
-  const detail::FitLimits limits{0.1f, 0.7f, 0.05f};
+  const detail::FitLimits limits{0.1f, 0.7f, 0.05f, 1.0f / 0.7f};
   kernels.select_initial_lamps(b, limits);
   kernels.fit_used_lamps(b);
   kernels.find_worst_lamps(b, limits);

@@ -22,6 +22,12 @@ struct NormalParams {
   // A lamp the fit sees at a grazing angle (n . l below this) is dropped: the
   // Lambertian cosine is clamped at zero there and no longer linear in n.
   double min_cosine = 0.05;
+  // A lamp observed above this multiple of what the other lamps predict is a
+  // specular highlight (polished metal, a glossy print, a wet glaze): its
+  // value says nothing of n . l, so it is dropped like a shadowed one. The
+  // reciprocal of shadow_ratio: a lit lamp's value is as far from its
+  // prediction either way before it is called a departure from Lambert's law.
+  double highlight_ratio = 1.0 / 0.7;
 };
 
 struct NormalMaps {

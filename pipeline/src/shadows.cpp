@@ -126,14 +126,24 @@ detail::UniformHistogram measure_levels(const Work& work, const FirstPassSums& f
   return sums.ratios;
 }
 
+// n . l of the level ground at the image centre under the lamp: the sine of
+// the lamp's elevation seen from there (0.71 on the standard bench, from
+// 0.26 to 0.91 in a dome whose lamps stand at 15 to 65 degrees).
+double ground_cosine(const Work& work) {
+  const cv::Mat& world = *work.world_mm;
+  const cv::Vec2f centre = world.at<cv::Vec2f>(world.rows / 2, world.cols / 2);
+  return lamp_ray(work.lamp_mm, centre[0], centre[1]).direction[2];
+}
+
 // The paper's histogram minimisation on the ratio when it finds a clear,
 // plausible valley. Otherwise halfway between the lit level and the shadow
-// level of a pixel that sees the lamp at the bench's typical n . l of
-// cos 45 degrees, or `fallback_ratio` of the lit level when the ambient is
-// unknown. The histogram is histogram_threshold's, counted in the passes
-// above (the same threshold as histogram_threshold(ratio, has_ratio)).
-void choose_ratio_threshold(const FirstPassSums& first, const detail::UniformHistogram& ratios,
-                            double ratio_top, const ShadowParams& params, LampShadows& out) {
+// level of level ground under this lamp (ground_cosine), or
+// `fallback_ratio` of the lit level when the ambient is unknown. The
+// histogram is histogram_threshold's, counted in the passes above (the same
+// threshold as histogram_threshold(ratio, has_ratio)).
+void choose_ratio_threshold(const Work& work, const FirstPassSums& first,
+                            const detail::UniformHistogram& ratios, double ratio_top,
+                            const ShadowParams& params, LampShadows& out) {
   out.ratio_histogram =
       ratio_top > 0.0
           ? detail::threshold_from_histogram(ratios, ratio_top, first.stats, params.ratio_histogram)
@@ -144,7 +154,7 @@ void choose_ratio_threshold(const FirstPassSums& first, const detail::UniformHis
   if (out.ratio_from_histogram)
     out.ratio_threshold = t.value;
   else if (out.ambient >= 0.0)
-    out.ratio_threshold = 0.5 * (out.lit_level + out.ambient / std::sqrt(0.5));
+    out.ratio_threshold = 0.5 * (out.lit_level + out.ambient / ground_cosine(work));
   else
     out.ratio_threshold = params.fallback_ratio * out.lit_level;
 }
@@ -231,7 +241,7 @@ void finish_detection(const CorrectedImage& image, const NormalMaps& maps,
   d.first.finish();
   const double ratio_top = ratio_histogram_top(d.work, d.first, params.ratio_histogram, out.ratio);
   const detail::UniformHistogram ratios = measure_levels(d.work, d.first, params, ratio_top, out);
-  choose_ratio_threshold(d.first, ratios, ratio_top, params, out);
+  choose_ratio_threshold(d.work, d.first, ratios, ratio_top, params, out);
 
   // Without a normal (too few lamps lit the pixel, so it is mostly in shadow
   // anyway) the paper's grey-level threshold decides.

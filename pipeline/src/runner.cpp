@@ -96,6 +96,42 @@ CorrectedImage correct_lamp(const Session& session, size_t k, const cv::Mat& dar
   }
 }
 
+// Stage 2 for a session without a white reference: each lamp's field
+// estimated from the targets (estimated_field.hpp), then divided out as a
+// card would be.
+void correct_without_white(const Session& session, const cv::Mat& dark, PipelineResult& result,
+                           const PipelineParams& params) {
+  const size_t lamps = result.lamp_names.size();
+  std::vector<cv::Mat> targets(lamps), clipped(lamps);
+  for (size_t k = 0; k < lamps; ++k) {
+    const cv::Mat& stored = lamp_image(session.images.target, result.lamp_names[k], "target");
+    if (!dark.empty() && dark.size() != stored.size())
+      throw PipelineError("lamp " + result.lamp_names[k] +
+                          ": target and dark frame differ in size");
+    LinearImage linear = linearise(stored, session.manifest.camera, params.linearisation);
+    if (!dark.empty())
+      linear.value -= dark;
+    targets[k] = std::move(linear.value);
+    clipped[k] = std::move(linear.saturated);
+  }
+  std::vector<EstimatedField> fields;
+  try {
+    fields = estimate_lamp_fields(targets, clipped, result.lamp_positions_mm,
+                                  result.geometry.px_to_mm, params.field_estimate);
+  } catch (const std::invalid_argument& error) {
+    throw PipelineError(std::string("the session has no white reference, and ") + error.what());
+  }
+  result.reference.estimated = true;
+  for (size_t k = 0; k < lamps; ++k) {
+    result.corrected.push_back(correct_with_field(targets[k], clipped[k], fields[k].white,
+                                                  result.lamp_positions_mm[k],
+                                                  result.geometry.px_to_mm));
+    result.reference.rms_log_residual.push_back(fields[k].rms_log_residual);
+    result.reference.blocks_kept.push_back(fields[k].blocks_kept);
+    targets[k].release();
+  }
+}
+
 // Runs work(k) for every lamp on OpenCV's workers (parallel loops nested
 // inside run serially there).
 template <typename Work>
@@ -117,11 +153,18 @@ nlohmann::json to_json(const PipelineParams& p) {
       {"linearisation", {{"saturation_fraction", p.linearisation.saturation_fraction}}},
       {"geometry", {{"max_rms_mm", p.geometry.max_rms_mm}}},
       {"reference", {{"min_reference_fraction", p.reference.min_reference_fraction}}},
+      {"field_estimate",
+       {{"blocks_across", p.field_estimate.blocks_across},
+        {"polynomial_degree", p.field_estimate.polynomial_degree},
+        {"trim_sigmas", p.field_estimate.trim_sigmas},
+        {"rounds", p.field_estimate.rounds},
+        {"median_albedo", p.field_estimate.median_albedo}}},
       {"normals",
        {{"min_lamps", p.normals.min_lamps},
         {"shadow_fraction", p.normals.shadow_fraction},
         {"shadow_ratio", p.normals.shadow_ratio},
-        {"min_cosine", p.normals.min_cosine}}},
+        {"min_cosine", p.normals.min_cosine},
+        {"highlight_ratio", p.normals.highlight_ratio}}},
       {"shadows",
        {{"ratio_range", p.shadows.ratio_range},
         {"min_shadow_fraction", p.shadows.min_shadow_fraction},
@@ -162,6 +205,10 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     cv::Mat dark;
     if (!session.images.dark.empty()) {
       dark = linearise(session.images.dark, session.manifest.camera, params.linearisation).value;
+    }
+    if (session.images.white.empty()) {
+      correct_without_white(session, dark, result, params);
+      return;
     }
     for (size_t k = 0; k < result.lamp_names.size(); ++k) {
       result.corrected.push_back(correct_lamp(session, k, dark, result, params));
@@ -211,6 +258,15 @@ Maps to_maps(const PipelineResult& result, const Session& session, const Pipelin
   maps.session_sha256 = session_sha256;
   maps.pipeline_version = std::string(pipeline_version());
   maps.pipeline_parameters = to_json(params);
+  if (result.reference.estimated) {
+    // Said in maps.json (an added key): the albedo is relative, and how well
+    // each lamp's field fitted.
+    maps.extra["reference_correction"] = {{"source", "estimated_from_targets"},
+                                          {"albedo", "relative"},
+                                          {"lamps", result.lamp_names},
+                                          {"rms_log_residual", result.reference.rms_log_residual},
+                                          {"blocks_kept", result.reference.blocks_kept}};
+  }
   return maps;
 }
 

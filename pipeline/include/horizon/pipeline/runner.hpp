@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "horizon/pipeline/estimated_field.hpp"
 #include "horizon/pipeline/geometry.hpp"
 #include "horizon/pipeline/horizon.hpp"
 #include "horizon/pipeline/io/maps.hpp"
@@ -28,6 +29,7 @@ struct PipelineParams {
   LinearisationParams linearisation;
   GeometryParams geometry;
   ReferenceParams reference;
+  FieldEstimateParams field_estimate;  // sessions without a white reference
   NormalParams normals;
   ShadowParams shadows;
   RidgeParams ridges;
@@ -41,8 +43,17 @@ struct StageTiming {
   double seconds = 0.0;
 };
 
+// How the lamps' fields were divided out (stage 2): with the session's white
+// reference, or estimated from the targets when it has none.
+struct ReferenceSource {
+  bool estimated = false;
+  std::vector<double> rms_log_residual;  // per lamp, when estimated (EstimatedField)
+  std::vector<double> blocks_kept;
+};
+
 struct PipelineResult {
   PlaneGeometry geometry;
+  ReferenceSource reference;
   std::vector<std::string> lamp_names;       // standard order N, NE, ... NW
   std::vector<cv::Vec3d> lamp_positions_mm;  // same order
   std::vector<CorrectedImage> corrected;     // same order

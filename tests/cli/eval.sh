@@ -12,10 +12,12 @@ trap 'rm -rf "$work"' EXIT
 # shellcheck source=lib/run.bash
 source "$(dirname "$0")/lib/run.bash"
 
-# cell ROW_LABEL COLUMN: the "IoU/missed/false" cell of a table row (columns 1..4).
+# cell ROW_LABEL COLUMN [TABLE]: a cell of a table row (columns 1..4), of the
+# first table ("IoU/missed/false") or, with TABLE 2, of the shadow lengths'.
 cell() {
   local line
-  line=$(grep -F -- "$1" "$work/table") || fail "no table row: $1"
+  line=$(grep -F -- "$1" "$work/table" | sed -n "${3:-1}p")
+  [ -n "$line" ] || fail "no table row: $1"
   # Cells hold no spaces; the label does.
   echo "$line" | awk -v c="$2" '{ print $(NF - 4 + c) }'
 }
@@ -35,6 +37,7 @@ for row in "captured lamps (8, positional)" "novel 20° (8 azimuths)" "novel 30�
   "novel 60° (8 azimuths)" "novel 45° between (8 azimuths)" "novel lights (all 32)"; do
   expect_line "$row"
 done
+expect_line "shadow length error % (runs)            captured        first           baseline        truth"
 expect_line "normals: median"
 expect_line "px lit by ≥3 lamps"
 expect_line "runtime: geometry"
@@ -55,12 +58,19 @@ done
 baseline=$(cell "novel lights (all 32)" 3)
 at_least "${baseline%%/*}" 0.0 "baseline IoU at the novel lights"
 
+echo "the true maps measure their shadows' lengths within a fifth"
+# The median relative error of the runs at the captured lamps, e.g. "7%(412)".
+truth=$(cell "captured lamps (8, positional)" 4 2)
+runs=${truth#*(}
+awk -v v="${truth%%%*}" -v r="${runs%)}" 'BEGIN { exit !(v <= 20 && r >= 50) }' ||
+  fail "truth shadow length error at the captured lamps: $truth, expected at most 20% over 50 runs"
+
 echo "the report holds every figure"
 [ -s "$work/report.json" ] || fail "no report"
 for key in '"format": "horizon-eval/1"' '"scene": "small-objects"' '"noise": "none"' '"seed": 3' \
   '"width": 400' '"height": 300' '"pipeline"' '"version"' '"parameters"' '"map_sets"' \
   '"lights"' '"groups"' '"normals"' '"median_deg"' '"p95_deg"' '"timings"' '"iou"' '"missed"' \
-  '"false"' '"NNE el 45"' '"novel-45-between"' '"position_mm"' '"baseline"' '"truth"'; do
+  '"false"' '"length_error"' '"length_runs"' '"NNE el 45"' '"novel-45-between"' '"position_mm"' '"baseline"' '"truth"'; do
   grep -qF -- "$key" "$work/report.json" || fail "report has no $key"
 done
 lights=$(grep -c '"compared_px"' "$work/report.json")

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "horizon/tools/evaluation.hpp"
 #include "horizon/tools/truth_metrics.hpp"
 
@@ -104,6 +106,57 @@ LightResult result_of(const std::string& group, int captured, std::optional<doub
     }
   }
   return result;
+}
+
+// A light from the west (the image's left): shadows run to the right. A
+// 4 px occluder column at cols 4-7, rows 2-7 casts a true shadow of 10 px
+// (cols 8-17) on rows 2-7; the prediction starts 1 px late and is 6 px long
+// on rows 2-4 (error 4/10), exact on rows 5-6, and missing on row 7 (error 1).
+TEST(ShadowLengths, AlongLinesAwayFromTheLight) {
+  const cv::Size size(30, 10);
+  const cv::Mat mask = rect_mask(size, {0, 0, 30, 10});
+  const cv::Mat truth = rect_mask(size, {8, 2, 10, 6});
+  cv::Mat predicted = rect_mask(size, {9, 2, 6, 3});
+  predicted(cv::Rect(8, 5, 10, 2)).setTo(255);
+  ShadowScores s = shadow_scores(predicted, truth, mask);
+  add_shadow_lengths(s, predicted, truth, mask, {1.0, 0.0});
+  ASSERT_EQ(s.length_runs, 6);
+  std::vector<float> errors = s.length_errors;
+  std::sort(errors.begin(), errors.end());
+  EXPECT_FLOAT_EQ(errors[0], 0.0f);
+  EXPECT_FLOAT_EQ(errors[1], 0.0f);
+  EXPECT_FLOAT_EQ(errors[2], 0.4f);
+  EXPECT_FLOAT_EQ(errors[4], 0.4f);
+  EXPECT_FLOAT_EQ(errors[5], 1.0f);
+  EXPECT_NEAR(s.length_error, 0.4, 1e-6);  // the nearest rank below the middle
+}
+
+TEST(ShadowLengths, RunsCutByTheEdgeOrTheMaskAreNotMeasured) {
+  const cv::Size size(20, 6);
+  cv::Mat mask = rect_mask(size, {0, 0, 20, 6});
+  cv::Mat truth = rect_mask(size, {10, 0, 10, 3});  // reaches the right edge
+  truth(cv::Rect(3, 4, 5, 1)).setTo(255);           // ends inside: measured
+  mask.at<uchar>(4, 6) = 0;                         // ...unless the mask cuts it
+  ShadowScores s = shadow_scores(truth, truth, mask);
+  add_shadow_lengths(s, truth, truth, mask, {1.0, 0.0});
+  EXPECT_EQ(s.length_runs, 0);
+  mask.at<uchar>(4, 6) = 255;
+  add_shadow_lengths(s, truth, truth, mask, {1.0, 0.0});
+  EXPECT_EQ(s.length_runs, 1);
+  EXPECT_DOUBLE_EQ(s.length_error, 0.0);
+  // A light from the east: the same run starts at col 7, seen from there.
+  add_shadow_lengths(s, cv::Mat::zeros(size, CV_8UC1), truth, mask, {-1.0, 0.0});
+  EXPECT_EQ(s.length_runs, 1);
+  EXPECT_DOUBLE_EQ(s.length_error, 1.0);  // nothing predicted
+}
+
+TEST(ShadowLengths, GroupsPoolTheirLightsRuns) {
+  ShadowScores a, b;
+  a.length_errors = {0.1f, 0.2f, 0.3f};
+  b.length_errors = {0.9f};
+  const ShadowScores mean = mean_scores({a, b});
+  EXPECT_EQ(mean.length_runs, 4);
+  EXPECT_NEAR(mean.length_error, 0.2, 1e-6);  // pooled, not the mean of the medians (0.55)
 }
 
 // A set missing at any light of a group has no mean for that group.

@@ -139,6 +139,19 @@ struct LightClock {
   double relight_s = 0.0;
 };
 
+// The image direction away from the light at the view's centre, as its
+// shadows run (the homography's tilt and the lamp's own position included).
+cv::Point2d away_from_light(const SyntheticCapture& capture, const EvaluationLight& light) {
+  const cv::Matx33d to_px = capture.truth.homography_px_to_mm.inv();
+  const cv::Vec3d& lamp = light.lamp.position_mm;
+  const cv::Vec2d away = -cv::normalize(cv::Vec2d(lamp[0], lamp[1]));
+  const auto project = [&](cv::Vec2d mm) {
+    const cv::Vec3d p = to_px * cv::Vec3d(mm[0], mm[1], 1.0);
+    return cv::Point2d(p[0] / p[2], p[1] / p[2]);
+  };
+  return project(away * 10.0) - project({0.0, 0.0});
+}
+
 LightResult score_light(const SyntheticCapture& capture, const EvaluationLight& light,
                         const std::vector<MapSet>& sets, const cv::Mat& valid, LightClock& clock) {
   Clock::time_point start = Clock::now();
@@ -146,6 +159,7 @@ LightResult score_light(const SyntheticCapture& capture, const EvaluationLight& 
   clock.truth_s += seconds_since(start);
   start = Clock::now();
   const cv::Mat mask = compared_pixels(valid, truth.attached);
+  const cv::Point2d away = away_from_light(capture, light);
   LightResult result;
   result.light = light;
   result.compared_px = cv::countNonZero(mask);
@@ -158,7 +172,9 @@ LightResult score_light(const SyntheticCapture& capture, const EvaluationLight& 
       continue;
     }
     const pipeline::RelitImage relit = pipeline::relight(set.maps, light.light);
-    result.scores.emplace_back(shadow_scores(relit.cast_shadow, truth.cast, mask));
+    ShadowScores scores = shadow_scores(relit.cast_shadow, truth.cast, mask);
+    add_shadow_lengths(scores, relit.cast_shadow, truth.cast, mask, away);
+    result.scores.emplace_back(std::move(scores));
   }
   clock.relight_s += seconds_since(start);
   return result;

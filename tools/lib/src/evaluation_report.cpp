@@ -17,13 +17,19 @@ nlohmann::json scores_json(const std::optional<ShadowScores>& scores) {
           {"pixels", scores->pixels},
           {"predicted_px", scores->predicted},
           {"truth_px", scores->truth},
-          {"both_px", scores->both}};
+          {"both_px", scores->both},
+          {"length_error", scores->length_error},
+          {"length_runs", scores->length_runs}};
 }
 
 nlohmann::json mean_json(const std::optional<ShadowScores>& scores) {
   if (!scores)
     return nullptr;
-  return {{"iou", scores->iou}, {"missed", scores->missed}, {"false", scores->false_shadow}};
+  return {{"iou", scores->iou},
+          {"missed", scores->missed},
+          {"false", scores->false_shadow},
+          {"length_error", scores->length_error},
+          {"length_runs", scores->length_runs}};
 }
 
 nlohmann::json per_set(const std::vector<MapSetInfo>& sets,
@@ -88,6 +94,19 @@ std::string cell(const std::optional<ShadowScores>& scores) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(2) << scores->iou << "/" << scores->missed << "/"
       << scores->false_shadow;
+  return out.str();
+}
+
+// The median relative error of the shadow lengths, as a percentage, and how many runs.
+std::string length_cell(const std::optional<ShadowScores>& scores) {
+  if (!scores)
+    return "n/a";
+  if (scores->length_runs == 0)
+    return "no runs";
+  std::ostringstream out;
+  // No spaces: a cell is one word, as in the table above.
+  out << std::fixed << std::setprecision(0) << 100.0 * scores->length_error << "%("
+      << scores->length_runs << ")";
   return out.str();
 }
 
@@ -156,7 +175,11 @@ nlohmann::json to_json(const Evaluation& evaluation) {
        {{"pixels", "estimated normal valid and not in true attached shadow at the light"},
         {"iou", "|P and T| / |P or T|, 1 when both are empty"},
         {"missed", "|T and not P| / |T|, 0 when T is empty"},
-        {"false", "|P and not T| / |not T|"}}},
+        {"false", "|P and not T| / |not T|"},
+        {"length_error",
+         "median |L_P - L_T| / L_T of cast-shadow lengths along lines away from the light, from "
+         "where each true shadow starts (runs of 3 px or more, not cut by the image or the "
+         "mask)"}}},
       {"map_sets", sets},
       {"lights", lights},
       {"groups", groups},
@@ -187,6 +210,18 @@ std::string format_table(const Evaluation& evaluation) {
     out << padded(group.group.label, kLabelWidth);
     for (const std::optional<ShadowScores>& mean : group.means) {
       out << padded(cell(mean), kCellWidth);
+    }
+    out << "\n";
+  }
+  out << padded("shadow length error % (runs)", kLabelWidth);
+  for (const MapSetInfo& set : evaluation.map_sets) {
+    out << padded(set.label, kCellWidth);
+  }
+  out << "\n";
+  for (const GroupResult& group : evaluation.groups) {
+    out << padded(group.group.label, kLabelWidth);
+    for (const std::optional<ShadowScores>& mean : group.means) {
+      out << padded(length_cell(mean), kCellWidth);
     }
     out << "\n";
   }

@@ -86,6 +86,81 @@ ShadowScores shadow_scores(const cv::Mat& predicted, const cv::Mat& truth, const
   return scores;
 }
 
+namespace {
+
+// Steps along a line from `start` in `step`, one pixel apart (nearest pixel).
+class LineWalk {
+ public:
+  LineWalk(cv::Point2d start, cv::Point2d step, cv::Size size)
+      : start_(start), step_(step), size_(size) {}
+  // The pixel `i` steps along (negative: back toward the light); false when off the image.
+  bool at(int i, cv::Point& pixel) const {
+    pixel = {cvRound(start_.x + i * step_.x), cvRound(start_.y + i * step_.y)};
+    return pixel.x >= 0 && pixel.y >= 0 && pixel.x < size_.width && pixel.y < size_.height;
+  }
+
+ private:
+  cv::Point2d start_, step_;
+  cv::Size size_;
+};
+
+// Steps of shadow in `shadow` from step `from` on, up to its end or to
+// where the image's edge or the mask cuts it (`cut` says which).
+int run_length(const cv::Mat& shadow, const cv::Mat& mask, const LineWalk& walk, int from,
+               bool& cut) {
+  cv::Point p;
+  int length = 0;
+  while (true) {
+    cut = !walk.at(from + length, p) || !mask.at<uchar>(p);
+    if (cut || !shadow.at<uchar>(p))
+      return length;
+    ++length;
+  }
+}
+
+// The predicted run from the first predicted shadow pixel within 2 px of
+// step 0 (a run that begins farther back is measured from 2 px back).
+int predicted_run(const cv::Mat& predicted, const cv::Mat& mask, const LineWalk& walk) {
+  cv::Point p;
+  for (int from = -2; from <= 2; ++from) {
+    bool cut = false;
+    if (walk.at(from, p) && predicted.at<uchar>(p))
+      return run_length(predicted, mask, walk, from, cut);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_shadow_lengths(ShadowScores& scores, const cv::Mat& predicted, const cv::Mat& truth,
+                        const cv::Mat& mask, cv::Point2d away_px, int min_length_px) {
+  const double norm = std::hypot(away_px.x, away_px.y);
+  if (norm <= 0.0)
+    throw std::invalid_argument("add_shadow_lengths: the direction away from the light is zero");
+  const cv::Point2d step = away_px / norm;
+  scores.length_errors.clear();
+  for (int row = 0; row < truth.rows; ++row) {
+    for (int col = 0; col < truth.cols; ++col) {
+      if (!truth.at<uchar>(row, col) || !mask.at<uchar>(row, col))
+        continue;
+      const LineWalk walk(cv::Point2d(col, row), step, truth.size());
+      cv::Point before;
+      if (!walk.at(-1, before) || truth.at<uchar>(before))
+        continue;  // not where a cast shadow starts, seen from the light
+      bool cut = false;
+      const int true_length = run_length(truth, mask, walk, 0, cut);
+      if (cut || true_length < min_length_px)
+        continue;
+      const int predicted_length = predicted_run(predicted, mask, walk);
+      scores.length_errors.push_back(static_cast<float>(std::abs(predicted_length - true_length)) /
+                                     true_length);
+    }
+  }
+  scores.length_runs = static_cast<int>(scores.length_errors.size());
+  std::vector<double> errors(scores.length_errors.begin(), scores.length_errors.end());
+  scores.length_error = percentile(errors, 0.5);
+}
+
 ShadowScores mean_scores(const std::vector<ShadowScores>& scores) {
   ShadowScores mean;
   if (scores.empty())
@@ -99,7 +174,11 @@ ShadowScores mean_scores(const std::vector<ShadowScores>& scores) {
     mean.predicted += s.predicted;
     mean.truth += s.truth;
     mean.both += s.both;
+    mean.length_errors.insert(mean.length_errors.end(), s.length_errors.begin(),
+                              s.length_errors.end());
   }
+  mean.length_runs = static_cast<int>(mean.length_errors.size());
+  mean.length_error = percentile({mean.length_errors.begin(), mean.length_errors.end()}, 0.5);
   const auto n = static_cast<double>(scores.size());
   mean.iou /= n;
   mean.missed /= n;

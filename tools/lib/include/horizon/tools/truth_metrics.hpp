@@ -40,13 +40,32 @@ struct ShadowScores {
   int predicted = 0;          // |P|
   int truth = 0;              // |T|
   int both = 0;               // |P n T|
+  // Shadow lengths as a person measures them with a ruler (add_shadow_lengths):
+  // the median relative error |L_P - L_T| / L_T over the runs measured, and
+  // the runs' errors themselves, so a group's median pools its lights' runs.
+  double length_error = 0.0;
+  int length_runs = 0;
+  std::vector<float> length_errors;
 };
 
 // `predicted` and `truth` are CV_8UC1, non-zero = in shadow; only pixels where
 // `mask` is non-zero count.
 ShadowScores shadow_scores(const cv::Mat& predicted, const cv::Mat& truth, const cv::Mat& mask);
 
-// The mean of each rate over a group of lights (pixel counts are summed).
+// Measures shadow lengths along lines away from the light: from every pixel
+// where a true cast shadow starts (the pixel before it toward the light,
+// `away_px` being the image direction away from it, is not in cast shadow:
+// lit, or the occluder's own attached side), the true
+// run is walked to its end; the predicted run is the one that starts within
+// 2 px of the same place, walked the same way (0 when none starts there).
+// Runs shorter than `min_length_px`, and runs cut by the image's edge or by
+// pixels outside `mask`, are not measured. Fills length_error, length_runs
+// and length_errors.
+void add_shadow_lengths(ShadowScores& scores, const cv::Mat& predicted, const cv::Mat& truth,
+                        const cv::Mat& mask, cv::Point2d away_px, int min_length_px = 3);
+
+// The mean of each rate over a group of lights (pixel counts are summed;
+// shadow-length errors are pooled and their median taken).
 ShadowScores mean_scores(const std::vector<ShadowScores>& scores);
 
 }  // namespace horizon::tools

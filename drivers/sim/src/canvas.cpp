@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numbers>
+#include <stdexcept>
 
 namespace horizon::sim::detail {
 
@@ -10,6 +11,22 @@ Canvas::Canvas(const GridSpec& grid, double background_albedo) : spec(grid) {
   const int rows = static_cast<int>(std::ceil(grid.area_mm.height / grid.cell_mm));
   height = cv::Mat::zeros(rows, cols, CV_32FC1);
   albedo = cv::Mat(rows, cols, CV_32FC1, cv::Scalar(background_albedo));
+}
+
+void Canvas::use_materials(const std::optional<SpecularLobe>& background) {
+  materials.index = cv::Mat::zeros(height.size(), CV_8UC1);
+  materials.lobes = {SpecularLobe{1.0F, 0.0F}};
+  if (background) {
+    materials.index.setTo(add_lobe(*background));
+  }
+}
+
+std::uint8_t Canvas::add_lobe(const SpecularLobe& lobe) {
+  if (materials.lobes.size() >= 256) {
+    throw std::invalid_argument("a scene may have at most 255 materials");
+  }
+  materials.lobes.push_back(lobe);
+  return static_cast<std::uint8_t>(materials.lobes.size() - 1);
 }
 
 cv::Point2d Canvas::center_of(int row, int col) const {
@@ -35,6 +52,7 @@ void Canvas::paint(const cv::Rect2d& bounds_mm, const Profile& profile, Combine 
     for (int r = rows.start; r < rows.end; ++r) {
       float* h = height.ptr<float>(r);
       float* a = albedo.ptr<float>(r);
+      std::uint8_t* m = materials.index.empty() ? nullptr : materials.index.ptr<std::uint8_t>(r);
       for (int c = cells.x; c < cells.x + cells.width; ++c) {
         const cv::Point2d p = center_of(r, c);
         const float value = profile(p.x, p.y);
@@ -45,6 +63,10 @@ void Canvas::paint(const cv::Rect2d& bounds_mm, const Profile& profile, Combine 
         h[c] = combine == Combine::Add ? h[c] + value : std::max(h[c], value);
         if (paint_albedo && on_top) {
           a[c] = ink;
+        }
+        // A solid that paints its surface paints its material too (Lambertian if none).
+        if (m != nullptr && on_top && (paint_albedo || ink_material != 0)) {
+          m[c] = ink_material;
         }
       }
     }

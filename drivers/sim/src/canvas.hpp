@@ -22,8 +22,15 @@ struct Canvas {
   GridSpec spec;
   cv::Mat height;  // CV_32FC1
   cv::Mat albedo;  // CV_32FC1
+  // Only when the scene has a material: the lobe index per cell (0 Lambertian).
+  MaterialMap materials;
+  std::uint8_t ink_material = 0;  // what the solid being painted puts where it is on top
 
   Canvas(const GridSpec& grid, double background_albedo);
+  // Allocates the material map, the background's lobe as index 1 if it has one.
+  void use_materials(const std::optional<SpecularLobe>& background);
+  // Adds a lobe to the table; returns its index.
+  std::uint8_t add_lobe(const SpecularLobe& lobe);
   cv::Point2d center_of(int row, int col) const;
   // The cells whose centres may lie in a world rectangle, clipped to the grid.
   cv::Rect cells_of(const cv::Rect2d& area_mm) const;

@@ -40,8 +40,12 @@ MaxPyramid make_pyramid(const cv::Mat& height) {
 
 }  // namespace
 
-HeightField::HeightField(GridSpec spec, cv::Mat height_mm, cv::Mat albedo)
-    : spec_(spec), height_(std::move(height_mm)), albedo_(std::move(albedo)) {
+HeightField::HeightField(GridSpec spec, cv::Mat height_mm, cv::Mat albedo, MaterialMap materials)
+    : spec_(spec),
+      height_(std::move(height_mm)),
+      albedo_(std::move(albedo)),
+      materials_(std::move(materials)) {
+  CV_Assert(materials_.index.empty() || materials_.index.size() == height_.size());
   CV_Assert(height_.type() == CV_32FC1 && albedo_.type() == CV_32FC1);
   CV_Assert(height_.size() == albedo_.size());
   double low = 0.0;
@@ -93,6 +97,20 @@ cv::Vec3f HeightField::normal_at(double x_mm, double y_mm) const {
 
 bool HeightField::contains(double x_mm, double y_mm) const {
   return spec_.area_mm.contains(cv::Point2d(x_mm, y_mm));
+}
+
+SpecularLobe HeightField::lobe_at(double x_mm, double y_mm) const {
+  if (materials_.index.empty()) {
+    return {};
+  }
+  // Nearest cell: materials do not blend (a coin's edge is metal or foam).
+  const cv::Mat& index = materials_.index;
+  const int c =
+      std::clamp(static_cast<int>((x_mm - spec_.area_mm.x) / spec_.cell_mm), 0, index.cols - 1);
+  const int r =
+      std::clamp(static_cast<int>((spec_.area_mm.y + spec_.area_mm.height - y_mm) / spec_.cell_mm),
+                 0, index.rows - 1);
+  return materials_.lobes[index.at<std::uint8_t>(r, c)];
 }
 
 float HeightField::max_near(int level, double x_mm, double y_mm) const {

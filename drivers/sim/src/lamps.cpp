@@ -1,5 +1,6 @@
 #include "horizon/sim/lamps.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <opencv2/core.hpp>
@@ -13,6 +14,22 @@ double radians(double degrees) {
 }
 }  // namespace
 
+double beam_factor(const Beam& beam, const cv::Vec3d& lamp_mm, const cv::Vec3d& point_mm) {
+  const cv::Vec3d axis = beam.aim_mm - lamp_mm;
+  const cv::Vec3d ray = point_mm - lamp_mm;
+  const double cosine = axis.dot(ray) / std::sqrt(axis.dot(axis) * ray.dot(ray));
+  const double off_deg = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  const double inner = 0.5 * (beam.angle_deg - beam.edge_deg);
+  const double outer = 0.5 * (beam.angle_deg + beam.edge_deg);
+  if (off_deg <= inner) {
+    return 1.0;
+  }
+  if (off_deg >= outer) {
+    return 0.0;
+  }
+  return 0.5 * (1.0 + std::cos(std::numbers::pi * (off_deg - inner) / (outer - inner)));
+}
+
 std::vector<SimLamp> standard_lamps(double distance_mm, double elevation_deg) {
   const double horizontal = distance_mm * std::cos(radians(elevation_deg));
   const double up = distance_mm * std::sin(radians(elevation_deg));
@@ -24,7 +41,8 @@ std::vector<SimLamp> standard_lamps(double distance_mm, double elevation_deg) {
     lamps.push_back({kStandardNames[i],
                      {micrometres(horizontal * std::sin(azimuth)),
                       micrometres(horizontal * std::cos(azimuth)), micrometres(up)},
-                     1.0});
+                     1.0,
+                     std::nullopt});
   }
   return lamps;
 }

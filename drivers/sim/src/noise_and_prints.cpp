@@ -89,6 +89,27 @@ void paint_noise(Canvas& canvas, const Noise& noise) {
   target += relief;
 }
 
+// Zero-mean, unit-RMS band-limited noise on the cells, built as paint_noise's.
+cv::Mat unit_noise(const Canvas& canvas, const cv::Rect& cells, const cv::Rect2d& region,
+                   double wavelength_mm, std::uint64_t seed) {
+  const double spacing = 0.5 * wavelength_mm;
+  const cv::Point2d origin(region.x - 2.0 * spacing, region.y + region.height + 2.0 * spacing);
+  const cv::Size size(static_cast<int>(region.width / spacing) + 5,
+                      static_cast<int>(region.height / spacing) + 5);
+  const cv::Mat lattice = noise_lattice(Noise{region, 1.0, wavelength_mm, seed}, size);
+  cv::Mat map_x;
+  cv::Mat map_y;
+  source_maps(canvas, cells, origin, spacing, map_x, map_y);
+  cv::Mat noise;
+  cv::remap(lattice, noise, map_x, map_y, cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  cv::Scalar mean;
+  cv::Scalar stddev;
+  cv::meanStdDev(noise, mean, stddev);
+  return (noise - mean[0]) / std::max(stddev[0], 1e-9);
+}
+
+void paint_albedo_noise(Canvas& canvas, const AlbedoNoise& noise);
+
 void paint_print(Canvas& canvas, const Print& print) {
   std::visit(
       Overloaded{
@@ -99,6 +120,7 @@ void paint_print(Canvas& canvas, const Print& print) {
             canvas.print(p.region_mm, [&](double x, double y) { return stripe_albedo(p, x, y); });
           },
           [&](const TextBlobs& p) { print_blobs(canvas, p); },
+          [&](const AlbedoNoise& p) { paint_albedo_noise(canvas, p); },
       },
       print);
 }

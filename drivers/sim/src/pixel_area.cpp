@@ -1,6 +1,7 @@
 // Pixel-area integration of the direct light at edges (surface.hpp).
 
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "marching.hpp"
 #include "surface.hpp"
@@ -27,17 +28,23 @@ cv::Mat edge_pixels(const LampShading& shading, const SurfaceView& surface, doub
   return edges;
 }
 
-float pixel_mean(const HeightField& field, const PinholeCamera& camera, const SimLamp& lamp,
-                 int row, int col) {
-  float sum = 0.0F;
+// The mean irradiance and specular radiance over 2 x 2 sub-pixel rays.
+std::pair<float, float> pixel_mean(const HeightField& field, const PinholeCamera& camera,
+                                   const SimLamp& lamp, int row, int col) {
+  float irradiance = 0.0F;
+  float specular = 0.0F;
+  const cv::Point3d c = camera.center();
   for (const double dr : {-0.25, 0.25}) {
     for (const double dc : {-0.25, 0.25}) {
-      const cv::Point3d p = first_hit(field, camera.center(), camera.ray(col + dc, row + dr));
+      const cv::Point3d p = first_hit(field, c, camera.ray(col + dc, row + dr));
       const cv::Vec3d n(field.normal_at(p.x, p.y));
-      sum += direct_light(field, {p.x, p.y, p.z}, n, lamp).irradiance;
+      const Direct direct =
+          direct_light(field, {p.x, p.y, p.z}, n, lamp, field.lobe_at(p.x, p.y), {c.x, c.y, c.z});
+      irradiance += direct.irradiance;
+      specular += direct.specular;
     }
   }
-  return 0.25F * sum;
+  return {0.25F * irradiance, 0.25F * specular};
 }
 
 }  // namespace
@@ -49,9 +56,14 @@ void integrate_edges(const HeightField& field, const PinholeCamera& camera,
     for (int row = rows.start; row < rows.end; ++row) {
       const std::uint8_t* edge = edges.ptr<std::uint8_t>(row);
       float* irradiance = shading.irradiance.ptr<float>(row);
+      float* specular = shading.specular.empty() ? nullptr : shading.specular.ptr<float>(row);
       for (int col = 0; col < edges.cols; ++col) {
         if (edge[col] != 0) {
-          irradiance[col] = pixel_mean(field, camera, lamp, row, col);
+          const auto [mean_irradiance, mean_specular] = pixel_mean(field, camera, lamp, row, col);
+          irradiance[col] = mean_irradiance;
+          if (specular != nullptr) {
+            specular[col] = mean_specular;
+          }
         }
       }
     }

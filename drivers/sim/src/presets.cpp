@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <opencv2/core.hpp>
 #include <stdexcept>
 
 #include "horizon/sim/scene.hpp"
@@ -80,6 +81,67 @@ Scene grooves() {
   return scene;
 }
 
+// The issue-15 presets are macro scenes, framed by their own view (view_width_mm).
+constexpr double kMacroView = 60.0;
+
+// A worn 2-euro coin on grey craft foam: a specular metal object whose 2.2 mm
+// edge casts the shadows to measure, on ground that casts small ones of its own.
+Scene coin_on_foam() {
+  Scene scene{"coin-on-foam", {56.0, 42.0}, 0.5, {}, {}, {}};
+  scene.view_width_mm = kMacroView;
+  scene.solids.push_back({ground_kind("foam", centred({100.0, 80.0}), 21), Combine::Add, {}});
+  Solid coin{Coin{{{2.0, 1.5}, 20.0}, 12.875, 2.2, 0.3, 1.0, 0.15, 0.15, 5}, Combine::Max, 0.8};
+  // Polished but worn: 70 % metal (a patina keeps some diffuse light), roughness 0.3.
+  coin.material = Material{0.3, 0.7, 0.04};
+  scene.solids.push_back(coin);
+  return scene;
+}
+
+// A gently curved fibre lying on the cloth.
+std::vector<cv::Point2d> fibre_path(cv::RNG& rng, const cv::Rect2d& area) {
+  cv::Point2d p(rng.uniform(area.x, area.x + area.width),
+                rng.uniform(area.y, area.y + area.height));
+  double heading = rng.uniform(0.0, 2.0 * std::numbers::pi);
+  const double step = rng.uniform(0.5, 1.2);
+  std::vector<cv::Point2d> path{p};
+  for (int k = 0; k < 4; ++k) {
+    heading += rng.uniform(-0.5, 0.5);
+    p += cv::Point2d(step * std::cos(heading), step * std::sin(heading));
+    path.push_back(p);
+  }
+  return path;
+}
+
+// A plain-woven cloth with stray fibres on it, dyed a little unevenly, with a sheen.
+Scene textile() {
+  Scene scene{"textile", {56.0, 42.0}, 0.55, {}, {}, {}};
+  scene.view_width_mm = kMacroView;
+  const cv::Rect2d area = centred({100.0, 80.0});
+  scene.prints.push_back(AlbedoNoise{area, 0.55, 0.05, 3.0, 31});
+  Solid cloth{Weave{area, 8.0, 0.9, 0.75, 0.35}, Combine::Max, {}};
+  cloth.material = Material{0.45, 0.0, 0.04};
+  scene.solids.push_back(cloth);
+  cv::RNG rng(32);
+  for (int i = 0; i < 120; ++i) {
+    Solid fibre{Tube{fibre_path(rng, centred({58.0, 44.0})), false, rng.uniform(0.04, 0.06)},
+                Combine::Add, 0.7};
+    fibre.material = Material{0.35, 0.0, 0.04};
+    scene.solids.push_back(fibre);
+  }
+  return scene;
+}
+
+// Letters carved with a V-cut into rough stone.
+Scene inscription() {
+  Scene scene{"inscription", {112.0, 84.0}, 0.6, {}, {}, {}};
+  scene.view_width_mm = 2.0 * kMacroView;
+  scene.background_material = Material{0.8, 0.0, 0.04};
+  scene.solids.push_back({ground_kind("stone", centred({170.0, 130.0}), 41), Combine::Add, {}});
+  scene.solids.push_back(
+      {Engraving{{0.0, 0.0}, "HORIZON\nMMXXV", 14.0, 2.2, 1.5}, Combine::Add, {}});
+  return scene;
+}
+
 }  // namespace
 
 Scene white_reference_scene(double albedo) {
@@ -97,7 +159,8 @@ Scene checkerboard_scene(const CheckerboardTarget& board) {
 }
 
 std::vector<std::string> preset_names() {
-  return {"small-objects", "plaster", "tall-boxes", "grooves", "white-reference", "checkerboard"};
+  return {"small-objects", "plaster",      "tall-boxes", "grooves",    "white-reference",
+          "checkerboard",  "coin-on-foam", "textile",    "inscription"};
 }
 
 Scene preset_scene(const std::string& name) {
@@ -113,6 +176,12 @@ Scene preset_scene(const std::string& name) {
     return white_reference_scene();
   if (name == "checkerboard")
     return checkerboard_scene(CheckerboardTarget{});
+  if (name == "coin-on-foam")
+    return coin_on_foam();
+  if (name == "textile")
+    return textile();
+  if (name == "inscription")
+    return inscription();
   std::string known;
   for (const std::string& preset : preset_names()) {
     known += (known.empty() ? "" : ", ") + preset;

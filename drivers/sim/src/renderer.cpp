@@ -10,7 +10,8 @@ namespace horizon::sim {
 namespace {
 
 // The lens's fall-off toward the corners (cos^4 of the angle off the axis).
-cv::Mat vignetting_of(const PinholeCamera& camera, double strength) {
+cv::Mat vignetting_of(PinholeCamera camera, double strength) {
+  camera.tilt_deg = {0.0, 0.0};  // the angle off the lens's own axis
   cv::Mat factor(camera.height, camera.width, CV_32FC1);
   for (int row = 0; row < camera.height; ++row) {
     for (int col = 0; col < camera.width; ++col) {
@@ -26,7 +27,8 @@ cv::Mat vignetting_of(const PinholeCamera& camera, double strength) {
 double irradiance_at_origin(const SimLamp& lamp) {
   const double distance2 = lamp.position_mm.dot(lamp.position_mm);
   const double cosine = lamp.position_mm[2] / std::sqrt(distance2);
-  return lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm * cosine / distance2;
+  const double beam = lamp.beam ? beam_factor(*lamp.beam, lamp.position_mm, {0.0, 0.0, 0.0}) : 1.0;
+  return beam * lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm * cosine / distance2;
 }
 
 }  // namespace
@@ -86,6 +88,11 @@ cv::Mat Renderer::render_lit(const SimLamp& lamp, const LampShading& lit) const 
     incident += optics.interreflection * hidden.mul(neighbourhood);
   }
   cv::Mat radiance = albedo.mul(incident);
+  if (!lit.specular.empty()) {
+    // The lobe reflects the lamp only: the room's light and the bounce are
+    // taken as diffuse (a metal's mirror image of the room is left out).
+    radiance += lit.specular;
+  }
   if (optics.vignetting > 0.0) {
     radiance = radiance.mul(vignetting_of(setup_.camera, optics.vignetting));
   }

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+#include <vector>
 
 namespace horizon::sim {
 
@@ -52,6 +54,28 @@ void check(const SensorParams& sensor) {
     throw std::invalid_argument("sensor bit depth must be 8, 10, 12 or 16, got " +
                                 std::to_string(b));
   }
+  if (sensor.jpeg_quality < 0 || sensor.jpeg_quality > 100) {
+    throw std::invalid_argument("JPEG quality must be 0 (off) to 100, got " +
+                                std::to_string(sensor.jpeg_quality));
+  }
+  if (sensor.jpeg_quality > 0 && b != 8) {
+    throw std::invalid_argument("a JPEG camera delivers 8 bits, but the sensor's bit depth is " +
+                                std::to_string(b));
+  }
+}
+
+// The 8-bit codes (stored x 257) through a JPEG encoder and decoder and back.
+cv::Mat through_jpeg(const cv::Mat& frame, int quality) {
+  cv::Mat codes;
+  frame.convertTo(codes, CV_8UC1, 1.0 / 257.0);
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(".jpg", codes, bytes, {cv::IMWRITE_JPEG_QUALITY, quality})) {
+    throw std::runtime_error("the JPEG encoder failed");
+  }
+  const cv::Mat decoded = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  cv::Mat out;
+  decoded.convertTo(out, CV_16UC1, 257.0);
+  return out;
 }
 
 }  // namespace
@@ -141,6 +165,9 @@ ExposedFrame expose(const cv::Mat& radiance, const Exposure& exposure, const Sen
     saturated += rows_saturated;
   });
   frame.saturated_pixels = saturated.load();
+  if (sensor.jpeg_quality > 0) {
+    frame.image = through_jpeg(frame.image, sensor.jpeg_quality);
+  }
   return frame;
 }
 

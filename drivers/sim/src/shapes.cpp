@@ -140,6 +140,10 @@ void paint_pit(Canvas& canvas, const Pit& pit, const Solid& solid) {
 }  // namespace
 
 void paint_noise(Canvas& canvas, const Noise& noise);
+void paint_ground(Canvas& canvas, const Ground& ground);
+void paint_weave(Canvas& canvas, const Weave& weave, const Solid& solid);
+void paint_coin(Canvas& canvas, const Coin& coin, const Solid& solid);
+void paint_engraving(Canvas& canvas, const Engraving& engraving, const Solid& solid);
 
 void paint_shape(Canvas& canvas, const Solid& solid) {
   std::visit(Overloaded{
@@ -153,6 +157,10 @@ void paint_shape(Canvas& canvas, const Solid& solid) {
                  [&](const Groove& s) { paint_groove(canvas, s, solid); },
                  [&](const Pit& s) { paint_pit(canvas, s, solid); },
                  [&](const Noise& s) { paint_noise(canvas, s); },
+                 [&](const Ground& s) { paint_ground(canvas, s); },
+                 [&](const Coin& s) { paint_coin(canvas, s, solid); },
+                 [&](const Weave& s) { paint_weave(canvas, s, solid); },
+                 [&](const Engraving& s) { paint_engraving(canvas, s, solid); },
              },
              solid.shape);
 }

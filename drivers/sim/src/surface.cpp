@@ -30,6 +30,10 @@ void view_pixel(const HeightField& field, const PinholeCamera& camera, int row, 
   view.point_mm.at<cv::Vec3f>(row, col) = cv::Vec3f(cv::Vec3d(p.x, p.y, p.z));
   view.normal.at<cv::Vec3f>(row, col) = field.normal_at(p.x, p.y);
   view.albedo.at<float>(row, col) = footprint_albedo(field, p, camera.pixel_mm(p.z));
+  if (!view.lobe.empty()) {
+    const SpecularLobe lobe = field.lobe_at(p.x, p.y);
+    view.lobe.at<cv::Vec2f>(row, col) = cv::Vec2f(lobe.alpha, lobe.f0);
+  }
 }
 
 // How steeply the tangent plane rises toward a direction: the horizon's limit as
@@ -86,6 +90,9 @@ SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera) 
   view.point_mm.create(size, CV_32FC3);
   view.normal.create(size, CV_32FC3);
   view.albedo.create(size, CV_32FC1);
+  if (field.has_specular()) {
+    view.lobe.create(size, CV_32FC2);
+  }
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       for (int col = 0; col < size.width; ++col) {
@@ -107,32 +114,56 @@ SurfaceView view_surface(const HeightField& field, const PinholeCamera& camera) 
 }
 
 Direct direct_light(const HeightField& field, const cv::Vec3d& p, const cv::Vec3d& n,
-                    const SimLamp& lamp) {
+                    const SimLamp& lamp, const SpecularLobe& lobe, const cv::Vec3d& eye) {
   const cv::Vec3d to_lamp = lamp.position_mm - p;
   const double distance2 = to_lamp.dot(to_lamp);
   const double cosine = n.dot(to_lamp) / std::sqrt(distance2);
   if (cosine <= 0.0) {
-    return {Light::Attached, 0.0F};
+    return {Light::Attached, 0.0F, 0.0F};
   }
   if (blocked(field, {p[0], p[1], p[2]}, lamp.position_mm)) {
-    return {Light::Cast, 0.0F};
+    return {Light::Cast, 0.0F, 0.0F};
   }
   const double scale = lamp.intensity * kReferenceDistanceMm * kReferenceDistanceMm;
-  return {Light::Lit, static_cast<float>(scale * cosine / distance2)};
+  double irradiance = scale * cosine / distance2;
+  if (lamp.beam) {
+    irradiance *= beam_factor(*lamp.beam, lamp.position_mm, p);
+  }
+  if (lobe.f0 <= 0.0F) {
+    return {Light::Lit, static_cast<float>(irradiance), 0.0F};
+  }
+  // Radiance in the sim's units (pi times the physical one, as a white
+  // Lambertian surface's is the irradiance): pi f_s E.
+  const double f = specular_brdf(lobe, n, cv::normalize(to_lamp), cv::normalize(eye - p));
+  return {Light::Lit, static_cast<float>(irradiance),
+          static_cast<float>(std::numbers::pi * f * irradiance)};
 }
 
 LampShading shade(const HeightField& field, const PinholeCamera& camera, const SurfaceView& surface,
                   const SimLamp& lamp) {
   const cv::Size size = surface.albedo.size();
   LampShading out{cv::Mat(size, CV_32FC1), cv::Mat::zeros(size, CV_8UC1),
-                  cv::Mat::zeros(size, CV_8UC1)};
+                  cv::Mat::zeros(size, CV_8UC1), cv::Mat()};
+  const bool specular = !surface.lobe.empty();
+  if (specular) {
+    out.specular.create(size, CV_32FC1);
+  }
+  const cv::Vec3d eye(camera.center().x, camera.center().y, camera.center().z);
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
       for (int col = 0; col < size.width; ++col) {
+        SpecularLobe lobe;
+        if (specular) {
+          const cv::Vec2f& l = surface.lobe.at<cv::Vec2f>(row, col);
+          lobe = {l[0], l[1]};
+        }
         const Direct direct =
             direct_light(field, cv::Vec3d(surface.point_mm.at<cv::Vec3f>(row, col)),
-                         cv::Vec3d(surface.normal.at<cv::Vec3f>(row, col)), lamp);
+                         cv::Vec3d(surface.normal.at<cv::Vec3f>(row, col)), lamp, lobe, eye);
         out.irradiance.at<float>(row, col) = direct.irradiance;
+        if (specular) {
+          out.specular.at<float>(row, col) = direct.specular;
+        }
         out.cast.at<std::uint8_t>(row, col) = direct.state == Light::Cast ? 255 : 0;
         out.attached.at<std::uint8_t>(row, col) = direct.state == Light::Attached ? 255 : 0;
       }

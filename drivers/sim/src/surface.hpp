@@ -13,11 +13,14 @@ enum class Light : std::uint8_t { Lit, Cast, Attached };
 struct Direct {
   Light state;
   float irradiance;  // 0 unless lit
+  float specular;    // radiance of the lobe toward the eye, 0 unless lit and specular
 };
 
-// The direct light of a lamp at a surface point with normal n.
+// The direct light of a lamp at a surface point with normal n, and what a
+// specular lobe there reflects toward the eye.
 Direct direct_light(const HeightField& field, const cv::Vec3d& p, const cv::Vec3d& n,
-                    const SimLamp& lamp);
+                    const SimLamp& lamp, const SpecularLobe& lobe = {},
+                    const cv::Vec3d& eye = {0.0, 0.0, 0.0});
 
 // One lamp's direct irradiance and shadow masks over the visible surface. The
 // masks are those of each pixel's centre; the irradiance integrates the pixel.

@@ -22,10 +22,17 @@ struct MaxPyramid {
   std::vector<cv::Mat> levels;  // CV_32FC1; level 0 is per cell
 };
 
+// Which specular lobe each cell has: an index into `lobes`, 0 = Lambertian
+// (f0 = 0). Empty when the whole scene is Lambertian.
+struct MaterialMap {
+  cv::Mat index;  // CV_8UC1
+  std::vector<SpecularLobe> lobes;
+};
+
 class HeightField {
  public:
   HeightField() = default;
-  HeightField(GridSpec spec, cv::Mat height_mm, cv::Mat albedo);
+  HeightField(GridSpec spec, cv::Mat height_mm, cv::Mat albedo, MaterialMap materials = {});
 
   const GridSpec& spec() const { return spec_; }
   const cv::Mat& height() const { return height_; }
@@ -40,6 +47,9 @@ class HeightField {
   // Upward unit normal from central differences one cell apart.
   cv::Vec3f normal_at(double x_mm, double y_mm) const;
   bool contains(double x_mm, double y_mm) const;
+  // Whether any surface has a specular lobe, and the lobe of the cell at a point.
+  bool has_specular() const { return !materials_.index.empty(); }
+  SpecularLobe lobe_at(double x_mm, double y_mm) const;
   // Upper bound of the height within skip_mm(level) of (x, y).
   float max_near(int level, double x_mm, double y_mm) const;
   double skip_mm(int level) const { return spec_.cell_mm * static_cast<double>(1 << level); }
@@ -52,6 +62,7 @@ class HeightField {
   GridSpec spec_;
   cv::Mat height_;
   cv::Mat albedo_;
+  MaterialMap materials_;
   MaxPyramid pyramid_;
   float max_height_ = 0.0F;
   float min_height_ = 0.0F;

@@ -44,6 +44,7 @@ struct SurfaceView {
   cv::Mat albedo;                      // CV_32FC1, averaged over the pixel's footprint
   std::array<cv::Mat, 8> horizon_deg;  // CV_32FC1 per standard azimuth (N, NE, ...)
   cv::Mat sky_view;                    // CV_32FC1, cosine-weighted visible sky fraction
+  cv::Mat lobe;  // CV_32FC2 (alpha, f0) of the visible point; empty when all is Lambertian
 };
 
 // Per lamp, the direct light's visibility at each pixel.
@@ -51,6 +52,9 @@ struct LampShading {
   cv::Mat irradiance;  // CV_32FC1, direct, 0 where shadowed, averaged over the pixel at edges
   cv::Mat cast;        // CV_8UC1, 255 where the surface blocks the lamp (pixel centre)
   cv::Mat attached;    // CV_8UC1, 255 where the surface faces away, n . l <= 0 (pixel centre)
+  // Radiance of the specular lobe toward the camera (CV_32FC1, integrated like
+  // the irradiance); empty when all is Lambertian.
+  cv::Mat specular;
 };
 
 class Renderer {

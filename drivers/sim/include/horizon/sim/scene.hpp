@@ -12,6 +12,8 @@
 #include <variant>
 #include <vector>
 
+#include "horizon/sim/material.hpp"
+
 namespace horizon::sim {
 
 // How a primitive's height combines with what is already there.
@@ -100,6 +102,54 @@ struct Noise {
   std::uint64_t seed = 1;
 };
 
+// Rough ground (foam, felt, paper, stone): band-limited micro-relief, random
+// pits and bumps (cosine cups), and an albedo texture multiplying what is
+// printed below. Added to the surface; `ground_kind` gives the four materials.
+struct Ground {
+  cv::Rect2d region_mm;
+  double relief_rms_mm = 0.03;
+  double relief_wavelength_mm = 0.8;
+  double pit_density_per_mm2 = 1.0;   // pits and bumps per mm^2
+  cv::Vec2d pit_radius_mm{0.1, 0.3};  // uniform in [min, max]
+  cv::Vec2d pit_depth_mm{0.05, 0.3};
+  double bump_fraction = 0.2;  // of the pits, this fraction stands up instead
+  double albedo_rms = 0.06;    // relative spread of the albedo texture
+  double albedo_wavelength_mm = 0.5;
+  std::uint64_t seed = 1;
+};
+
+// A coin: a disc with a 45-degree bevelled edge, a raised rim and a low-relief
+// design (a motif and a ring of twelve stars) on its field.
+struct Coin {
+  Placement at;
+  double radius_mm = 12.875;  // a 2-euro coin: 25.75 mm across
+  double thickness_mm = 2.2;  // at the rim
+  double bevel_mm = 0.3;
+  double rim_width_mm = 1.0;
+  double rim_height_mm = 0.15;  // the rim above the field
+  double relief_mm = 0.15;      // the design above the field
+  std::uint64_t seed = 1;
+};
+
+// A plain weave: warp threads along y and weft along x (before rotation), each
+// passing over and under the other at every crossing; elliptical cross-sections.
+struct Weave {
+  cv::Rect2d region_mm;
+  double rotation_deg = 0.0;
+  double pitch_mm = 1.0;   // thread spacing
+  double thread_mm = 0.8;  // thread width
+  double height_mm = 0.4;  // of the cloth, crossing over crossing
+};
+
+// Letters carved with a V-cut (Hershey simplex font), centred on the point.
+struct Engraving {
+  cv::Point2d center_mm{0.0, 0.0};
+  std::string text = "HORIZON";  // '\n' separates lines
+  double letter_mm = 12.0;       // capital height
+  double stroke_mm = 1.6;        // width of the cut at the surface
+  double depth_mm = 1.2;
+};
+
 // ---- printed albedo patterns -----------------------------------------------
 struct Checker {
   cv::Rect2d region_mm;  // x, y = lower-left corner
@@ -125,15 +175,30 @@ struct TextBlobs {
   std::uint64_t seed = 1;
 };
 
-using Shape = std::variant<Box, Cylinder, Ring, Tube, Layers, Hemisphere, Bump, Groove, Pit, Noise>;
-using Print = std::variant<Checker, Stripes, TextBlobs>;
+// Band-limited albedo noise (paper, dyed cloth): mean +- rms, anchored to the region.
+struct AlbedoNoise {
+  cv::Rect2d region_mm;
+  double mean = 0.6;
+  double rms = 0.05;
+  double wavelength_mm = 2.0;
+  std::uint64_t seed = 1;
+};
+
+using Shape = std::variant<Box, Cylinder, Ring, Tube, Layers, Hemisphere, Bump, Groove, Pit, Noise,
+                           Ground, Coin, Weave, Engraving>;
+using Print = std::variant<Checker, Stripes, TextBlobs, AlbedoNoise>;
 
 // A shape, how it combines, and the albedo painted where it is the top surface.
 struct Solid {
   Shape shape;
   Combine combine = Combine::Max;
   std::optional<double> albedo;
+  // Where the solid is the top surface; none: Lambertian. A metal's albedo is its colour.
+  std::optional<Material> material = std::nullopt;
 };
+
+// The four grounds of docs/sim.md: "foam", "felt", "paper", "stone" (throws otherwise).
+Ground ground_kind(const std::string& kind, const cv::Rect2d& region_mm, std::uint64_t seed);
 
 // A height field given as an image: value · scale = height in mm.
 struct HeightImage {
@@ -151,6 +216,10 @@ struct Scene {
   std::optional<HeightImage> base;  // rasterised first, then prints, then solids
   std::vector<Print> prints;
   std::vector<Solid> solids;
+  std::optional<Material> background_material = std::nullopt;  // none: Lambertian
+  // The width of the view the scene is made for (a coin wants a macro lens):
+  // the sim rig sets the camera's field of view to frame it. None: the rig's.
+  std::optional<double> view_width_mm = std::nullopt;
 };
 
 // ---- calibration targets ---------------------------------------------------

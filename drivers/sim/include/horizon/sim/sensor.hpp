@@ -2,7 +2,8 @@
 
 // The camera's sensor and output: scene radiance -> exposure -> electrons with
 // shot and read noise -> gain -> black level -> saturation -> response curve
-// -> quantisation, delivered as CV_16UC1 with 65535 = full scale.
+// -> quantisation (-> JPEG compression), delivered as CV_16UC1 with 65535 =
+// full scale.
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -35,6 +36,10 @@ struct SensorParams {
   double prnu = 0.0;
   double dsnu_electrons = 0.0;
   std::uint64_t pattern_seed = 1;  // which sensor: not the noise seed
+  // 1..100: the camera delivers JPEG at this quality (OpenCV's baseline
+  // encoder: 8x8 DCT blocks, quantisation), so bit_depth must be 8 and the
+  // response is usually sRGB; 0: raw codes.
+  int jpeg_quality = 0;
 };
 
 enum class NoisePreset { None, Realistic };

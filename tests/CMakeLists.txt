@@ -96,8 +96,9 @@ horizon_test_suite(horizon_config_tests config horizon_config)
 horizon_test_suite(horizon_pipeline_tests pipeline horizon_pipeline horizon_test_support)
 if(TARGET horizon_sim)
   horizon_test_suite(horizon_sim_tests sim horizon_sim)
-  # The checkerboard test runs OpenCV's detector; the height-image test writes a PNG.
-  target_link_libraries(horizon_sim_tests PRIVATE opencv_calib3d opencv_imgcodecs)
+  # The checkerboard test runs OpenCV's detector; the height-image test writes a PNG;
+  # the dome rig's test maps config/rig.sim-dome.json (horizon_drivers).
+  target_link_libraries(horizon_sim_tests PRIVATE opencv_calib3d opencv_imgcodecs horizon_drivers)
 endif()
 # The `horizon` client commands against a fake horizond on loopback (horizon/client/).
 horizon_test_suite(horizon_client_tests tools horizon_client PkgConfig::HTTPLIB)

@@ -1,4 +1,5 @@
 #include <array>
+#include <cmath>
 #include <string_view>
 
 #include "object_reader.hpp"
@@ -13,6 +14,34 @@ constexpr std::array<std::string_view, 2> kNoiseLevels{"none", "realistic"};
 
 NoiseLevel noise_level(const std::string& name) {
   return name == "none" ? NoiseLevel::None : NoiseLevel::Realistic;
+}
+
+// A fixed-size array of numbers, each element's problem reported at its index.
+template <std::size_t N>
+void read_numbers(ObjectReader& in, std::string_view key, std::array<double, N>& out,
+                  Issues& issues) {
+  const Json* value = in.child(key);
+  if (value == nullptr)
+    return;
+  const std::string path = in.path_of(key);
+  if (!value->is_array() || value->size() != N) {
+    issues.add(path, "expected an array of " + std::to_string(N) + " numbers, got " +
+                         describe_kind(*value));
+    return;
+  }
+  for (std::size_t i = 0; i < N; ++i)
+    read_value((*value)[i], index_path(path, i), issues, out[i]);
+}
+
+SimLampBeam read_lamp_beam(const Json& block, const std::string& path, Issues& issues) {
+  SimLampBeam beam;
+  ObjectReader in(block, path, issues);
+  in.optional("angle_deg", beam.angle_deg, strictly_between(0, 180));
+  in.optional("edge_deg", beam.edge_deg, at_least(0));
+  read_numbers(in, "aim_mm", beam.aim_mm, issues);
+  in.optional("aim_spread_mm", beam.aim_spread_mm, at_least(0));
+  in.reject_unknown_keys();
+  return beam;
 }
 
 SimCamera read_sim_camera(const Json* block, const std::string& path, Issues& issues) {
@@ -33,6 +62,16 @@ SimCamera read_sim_camera(const Json* block, const std::string& path, Issues& is
   in.optional("lamp_imbalance", sim.lamp_imbalance, at_least(0));
   in.optional("stray_light", sim.stray_light, at_least(0));
   in.optional("latency_ms", sim.latency_ms, at_least(0));
+  read_numbers(in, "tilt_deg", sim.tilt_deg, issues);
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (std::abs(sim.tilt_deg[i]) > 10.0)
+      issues.add(index_path(in.path_of("tilt_deg"), i),
+                 "must be between -10 and 10 degrees (a slightly tilted camera), got " +
+                     format_number(sim.tilt_deg[i]));
+  }
+  in.optional("jpeg_quality", sim.jpeg_quality, between(0, 100));
+  if (const Json* beam = in.child("lamp_beam"))
+    sim.lamp_beam = read_lamp_beam(*beam, in.path_of("lamp_beam"), issues);
   in.reject_unknown_keys();
   return sim;
 }

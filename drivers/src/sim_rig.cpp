@@ -1,5 +1,6 @@
 #include "horizon/drivers/sim_rig.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace horizon::drivers {
@@ -26,16 +27,45 @@ sim::SensorParams sensor_of(const config::CameraConfig& camera, const config::Si
   sensor.response = curve_of(camera.response.kind);
   sensor.gamma = camera.response.gamma;
   sensor.black_level = camera.black_level;
+  // A JPEG camera is an 8-bit camera; the ideal bench has neither.
+  sensor.jpeg_quality = realistic ? block.jpeg_quality : 0;
+  if (sensor.jpeg_quality > 0) {
+    sensor.bit_depth = 8;
+  }
   return sensor;
 }
 
-std::vector<sim::SimLamp> lamps_of(const config::RigConfig& rig) {
+// Each lamp's reflector aimed at the beam's point, missing it by up to the
+// spread (a fixed seed: the same rig is aimed the same way every time).
+std::optional<sim::Beam> beam_of(const config::SimCamera& block, cv::RNG& rng) {
+  if (!block.lamp_beam) {
+    return std::nullopt;
+  }
+  const config::SimLampBeam& b = *block.lamp_beam;
+  const double angle = rng.uniform(0.0, 2.0 * CV_PI);
+  const double miss = b.aim_spread_mm * std::sqrt(rng.uniform(0.0, 1.0));
+  return sim::Beam{
+      b.angle_deg,
+      b.edge_deg,
+      {b.aim_mm[0] + miss * std::cos(angle), b.aim_mm[1] + miss * std::sin(angle), b.aim_mm[2]}};
+}
+
+std::vector<sim::SimLamp> lamps_of(const config::RigConfig& rig, const config::SimCamera& block) {
   std::vector<sim::SimLamp> lamps;
+  cv::RNG rng(kSimImbalanceSeed + 1);
   for (const config::Lamp& lamp : rig.lamps) {
     const auto& p = lamp.position_mm;
-    lamps.push_back({lamp.name, {p[0], p[1], p[2]}, 1.0});
+    lamps.push_back({lamp.name, {p[0], p[1], p[2]}, 1.0, beam_of(block, rng)});
   }
   return lamps;
+}
+
+// A scene made for a narrower view (a coin) gets the lens that frames it.
+double fov_for(const sim::Scene& scene, const config::SimCamera& block) {
+  if (!scene.view_width_mm) {
+    return block.fov_deg;
+  }
+  return 2.0 * std::atan(0.5 * *scene.view_width_mm / block.camera_height_mm) * 180.0 / CV_PI;
 }
 
 }  // namespace
@@ -64,12 +94,14 @@ SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& 
   const bool realistic = overrides.noise.value_or(block->noise) == config::NoiseLevel::Realistic;
   const cv::Size size = overrides.size.value_or(cv::Size(block->width, block->height));
   SimRig out;
-  out.bench.render.camera = {size.width, size.height, block->camera_height_mm, block->fov_deg};
+  out.bench.scene = sim::load_scene(overrides.scene.value_or(block->scene));
+  out.bench.render.camera = {size.width, size.height, block->camera_height_mm,
+                             fov_for(out.bench.scene, *block)};
+  out.bench.render.camera.tilt_deg = {block->tilt_deg[0], block->tilt_deg[1]};
   out.bench.render.lamps = sim::with_imbalance(
-      lamps_of(rig), realistic ? block->lamp_imbalance : 0.0, kSimImbalanceSeed);
+      lamps_of(rig, *block), realistic ? block->lamp_imbalance : 0.0, kSimImbalanceSeed);
   out.bench.render.optics.stray_light = realistic ? block->stray_light : 0.0;
   out.bench.render.optics.interreflection = realistic ? 1.0 : 0.0;
-  out.bench.scene = sim::load_scene(overrides.scene.value_or(block->scene));
   // The board on the sim bench is the one the config says is printed.
   out.bench.checkerboard.inner_cols = rig.capture.checkerboard.inner_cols;
   out.bench.checkerboard.inner_rows = rig.capture.checkerboard.inner_rows;

@@ -8,6 +8,7 @@
 
 #include "horizon/config/load.hpp"
 #include "horizon/sim/bench.hpp"
+#include "sim_rigs.hpp"
 
 namespace horizon::cli {
 namespace {
@@ -74,10 +75,20 @@ void add_sim_rig_options(CLI::App& command, SimRigOptions& options,
       .add_option("--noise", options.noise, "none or realistic (default: " + noise_default + ")")
       ->check(CLI::IsMember({"none", "realistic"}));
   command.add_option("--seed", options.seed, "noise seed (default: the rig's)");
-  command.add_option("--config", options.config, "rig config (default: the standard sim rig)");
+  CLI::Option* config =
+      command.add_option("--config", options.config, "rig config (default: the standard sim rig)");
+  command
+      .add_option("--rig", options.rig,
+                  "built-in sim rig: standard, or dome (config/rig.sim-dome.json: unequal lamps, "
+                  "tilted camera, reflector beams, JPEG)")
+      ->check(CLI::IsMember({"standard", "dome"}))
+      ->excludes(config);
 }
 
 config::RigConfig sim_rig_config(const SimRigOptions& options) {
+  if (options.rig == "dome") {
+    return config::parse_rig_config(kSimDomeRigJson, "the built-in dome rig");
+  }
   return options.config.empty() ? drivers::default_sim_rig_config()
                                 : config::load_rig_config(options.config);
 }

@@ -19,6 +19,7 @@ struct SimRigOptions {
   std::string noise;  // none | realistic; empty: the rig's
   std::optional<std::uint64_t> seed;
   std::string config;  // empty: the standard sim rig
+  std::string rig;     // "standard" | "dome" (config/rig.sim-dome.json); empty: standard
 };
 
 // Registers the options on a subcommand; `options` must outlive the parse.
@@ -26,7 +27,7 @@ struct SimRigOptions {
 void add_sim_rig_options(CLI::App& command, SimRigOptions& options,
                          const std::string& noise_default = "the rig's");
 
-// The rig config the options name (the standard sim rig by default).
+// The rig config the options name (--config, --rig; the standard sim rig by default).
 config::RigConfig sim_rig_config(const SimRigOptions& options);
 
 drivers::SimRig sim_rig_of(const config::RigConfig& config, const SimRigOptions& options);

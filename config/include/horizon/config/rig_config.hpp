@@ -63,6 +63,14 @@ struct Response {
 
 enum class NoiseLevel { None, Realistic };
 
+// The simulated lamps' reflector cone (docs/sim.md, "Lamp beams").
+struct SimLampBeam {
+  double angle_deg = 36.0;                      // full width at half maximum
+  double edge_deg = 12.0;                       // width of the soft edge
+  std::array<double, 3> aim_mm{0.0, 0.0, 0.0};  // where the lamps point
+  double aim_spread_mm = 0.0;                   // each lamp misses the aim by up to this
+};
+
 struct SimCamera {
   std::string scene = "small-objects";  // preset name or path of a scene JSON file
   int width = 1600;
@@ -72,9 +80,12 @@ struct SimCamera {
   int bit_depth = 12;               // 8, 10, 12 or 16
   NoiseLevel noise = NoiseLevel::Realistic;
   std::uint64_t seed = 1;
-  double lamp_imbalance = 0.1;  // relative spread of lamp intensities
-  double stray_light = 0.02;    // ambient fraction of a lamp's irradiance
-  double latency_ms = 30.0;     // time from trigger to frame
+  double lamp_imbalance = 0.1;               // relative spread of lamp intensities
+  double stray_light = 0.02;                 // ambient fraction of a lamp's irradiance
+  double latency_ms = 30.0;                  // time from trigger to frame
+  std::array<double, 2> tilt_deg{0.0, 0.0};  // the camera turned about x, then y
+  int jpeg_quality = 0;                      // 1..100: frames pass through JPEG; 0 raw
+  std::optional<SimLampBeam> lamp_beam;      // none: bare bulbs
 };
 
 struct V4l2Camera {

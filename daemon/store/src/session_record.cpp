@@ -185,6 +185,13 @@ std::unique_ptr<FolderRecord> load_session_record(const fs::path& folder) {
   const std::string text = read_manifest_text(folder / pipeline::kSessionManifestFile, label);
   try {
     pipeline::SessionManifest manifest = pipeline::parse_session_manifest(text);
+    // The store holds what the daemon captures (version 1, eight standard
+    // lamps); an imported session (version 2) is not one of its sessions.
+    if (manifest.format != pipeline::kSessionFormat)
+      throw StoreError(StoreErrorCode::Unreadable,
+                       label + " is a " + manifest.format +
+                           " session (an import); the daemon's store holds only " +
+                           pipeline::kSessionFormat + " sessions it captured");
     // The API finds a session by its folder's name, so the two must agree.
     if (manifest.id != folder.filename().string())
       throw StoreError(StoreErrorCode::Unreadable, label + " says its id is \"" + manifest.id +

@@ -28,11 +28,19 @@ json response_to_json(const CameraResponse& response) {
   return nullptr;
 }
 
-json camera_to_json(const SessionCamera& camera) {
-  return {{"response", response_to_json(camera.response)},
-          {"black_level", camera.black_level},
-          {"exposure_us", camera.exposure_us},
-          {"gain", camera.gain}};
+bool is_v2(const SessionManifest& manifest) {
+  return manifest.format == kSessionFormatV2;
+}
+
+// Version 2 writes no exposure or gain it does not know (0); version 1
+// always writes both, so the reader's rules refuse a 0 there.
+json camera_to_json(const SessionCamera& camera, bool v2) {
+  json block{{"response", response_to_json(camera.response)}, {"black_level", camera.black_level}};
+  if (!v2 || camera.exposure_us != 0)
+    block["exposure_us"] = camera.exposure_us;
+  if (!v2 || camera.gain != 0)
+    block["gain"] = camera.gain;
+  return block;
 }
 
 json geometry_to_json(const SessionGeometry& geometry) {
@@ -60,8 +68,12 @@ json lamp_images_to_json(const std::map<std::string, ImageRef>& refs) {
 }
 
 json images_to_json(const SessionManifest& manifest) {
-  json block{{"white", lamp_images_to_json(manifest.white)},
-             {"target", lamp_images_to_json(manifest.target)}};
+  json block{{"target", lamp_images_to_json(manifest.target)}};
+  // A session without a white reference has no images.white at all, so a
+  // reader cannot mistake it for one whose white images went missing.
+  if (!is_v2(manifest) || manifest.white_reference == WhiteReference::Images ||
+      !manifest.white.empty())
+    block["white"] = lamp_images_to_json(manifest.white);
   if (manifest.dark)
     block["dark"] = ref_to_json(*manifest.dark);
   return block;
@@ -78,9 +90,12 @@ json session_manifest_to_json(const SessionManifest& manifest) {
                 {"created", manifest.created},
                 {"state", manifest.state},
                 {"lamps", lamps},
-                {"camera", camera_to_json(manifest.camera)},
+                {"camera", camera_to_json(manifest.camera, is_v2(manifest))},
                 {"geometry", geometry_to_json(manifest.geometry)},
                 {"images", images_to_json(manifest)}};
+  if (is_v2(manifest))
+    document["white_reference"] =
+        manifest.white_reference == WhiteReference::Images ? "images" : "none";
   io_detail::merge_unknown_keys(document, manifest.extra);
   return document;
 }
@@ -91,6 +106,10 @@ SessionManifest parse_session_manifest(const std::string& json_text) {
   if (io_detail::has_blocking_problem(problems, true))
     throw FormatError(problems);
   return manifest;
+}
+
+bool is_known_session_format(const std::string& format) {
+  return format == kSessionFormat || format == kSessionFormatV2;
 }
 
 std::string default_white_file(const std::string& lamp) {

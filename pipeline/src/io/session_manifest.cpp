@@ -1,5 +1,7 @@
 #include "session_manifest.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <regex>
 #include <set>
 
@@ -10,6 +12,16 @@ namespace horizon::pipeline::io_detail {
 namespace {
 
 const std::set<std::string> kStates{"capturing", "interrupted", "complete", "failed"};
+
+// A version-2 lamp name becomes part of file names (target/<name>.png), so it
+// is kept to characters every file system and shell takes as they are.
+bool is_lamp_name(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name.front() == '.' || name.front() == '-')
+    return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+  });
+}
 
 // Checked as a double first so that a huge integer cannot wrap around into range.
 bool is_corner_count(const json& value) {
@@ -29,12 +41,16 @@ class ManifestParser {
   void parse_header();
   void parse_lamps();
   std::optional<SessionLamp> parse_lamp(const Node& entry);
-  void check_lamp_set();
+  void check_lamp_set(std::size_t listed);
   void parse_camera();
   void parse_response(const Node& camera);
   void parse_geometry();
   void parse_checkerboard(const Node& geometry);
+  void parse_white_reference();
   void parse_images();
+  void parse_white_images(const Node& images);
+  bool is_lamp_key(const std::string& name) const;
+  std::vector<std::string> expected_lamps() const;
   void parse_lamp_images(const Node& images, const std::string& key,
                          std::map<std::string, ImageRef>& refs, bool may_be_incomplete);
   std::optional<ImageRef> parse_image_ref(const Node& parent, const std::string& key, Need need);
@@ -43,6 +59,7 @@ class ManifestParser {
   Node root_;
   JsonFields fields_;
   SessionManifest manifest_;
+  bool v2_ = false;
 };
 
 SessionManifest ManifestParser::parse() {
@@ -57,6 +74,8 @@ SessionManifest ManifestParser::parse() {
   parse_lamps();
   parse_camera();
   parse_geometry();
+  if (v2_)
+    parse_white_reference();
   parse_images();
   manifest_.extra = unknown_keys(*root_.value, session_manifest_to_json(manifest_));
   return manifest_;
@@ -66,14 +85,18 @@ bool ManifestParser::parse_format() {
   auto format = fields_.string(root_, "format", Need::Required);
   if (!format)
     return false;
-  if (*format == kSessionFormat)
+  if (is_known_session_format(*format)) {
+    manifest_.format = *format;
+    v2_ = *format == kSessionFormatV2;
     return true;
+  }
+  const std::string known = std::string(kSessionFormat) + " and " + kSessionFormatV2;
   if (format->starts_with("horizon-session/"))
     fields_.problem("format",
-                    "unsupported version \"" + *format + "\"; this reader knows " + kSessionFormat);
+                    "unsupported version \"" + *format + "\"; this reader knows " + known);
   else
     fields_.problem("format", "\"" + *format + "\" is not a session manifest (expected " +
-                                  kSessionFormat + ")");
+                                  kSessionFormat + " or " + kSessionFormatV2 + ")");
   return false;
 }
 
@@ -108,7 +131,7 @@ void ManifestParser::parse_lamps() {
     if (auto lamp = parse_lamp(entry))
       manifest_.lamps.push_back(*lamp);
   }
-  check_lamp_set();
+  check_lamp_set(lamps->value->size());
 }
 
 std::optional<SessionLamp> ManifestParser::parse_lamp(const Node& entry) {
@@ -118,7 +141,13 @@ std::optional<SessionLamp> ManifestParser::parse_lamp(const Node& entry) {
   }
   auto name = fields_.string(entry, "name", Need::Required);
   auto position = fields_.vec3(entry, "position_mm", Need::Required);
-  if (name && !standard_azimuth_deg(*name)) {
+  if (name && v2_ && !is_lamp_name(*name)) {
+    fields_.problem(entry.path + ".name", "\"" + *name +
+                                              "\" is not a lamp name (1 to 64 letters, digits, "
+                                              "'-', '_' or '.', not starting with '-' or '.')");
+    return std::nullopt;
+  }
+  if (name && !v2_ && !standard_azimuth_deg(*name)) {
     fields_.problem(entry.path + ".name", "\"" + *name + "\" is not a standard lamp name (" +
                                               standard_direction_names() + ")");
     return std::nullopt;
@@ -133,11 +162,17 @@ std::optional<SessionLamp> ManifestParser::parse_lamp(const Node& entry) {
   return lamp;
 }
 
-void ManifestParser::check_lamp_set() {
+void ManifestParser::check_lamp_set(std::size_t listed) {
   std::set<std::string> seen;
   for (const auto& lamp : manifest_.lamps) {
     if (!seen.insert(lamp.name).second)
       fields_.problem("lamps", "lamp " + lamp.name + " is listed twice");
+  }
+  if (v2_) {
+    // Fewer than three lights cannot fix a normal; any other set is allowed.
+    if (listed < 3)
+      fields_.problem("lamps", "needs at least 3 lamps, got " + std::to_string(listed));
+    return;
   }
   std::string missing;
   for (const auto& direction : kStandardDirections) {
@@ -160,9 +195,10 @@ void ManifestParser::parse_camera() {
       fields_.problem("camera.black_level",
                       "must be a fraction of full scale in [0, 1), got " + json(*black).dump());
   }
-  manifest_.camera.exposure_us =
-      fields_.positive(*camera, "exposure_us", Need::Required).value_or(0);
-  manifest_.camera.gain = fields_.positive(*camera, "gain", Need::Required).value_or(0);
+  // An imported capture (version 2) may not know its exposure or gain.
+  const Need settings = v2_ ? Need::Optional : Need::Required;
+  manifest_.camera.exposure_us = fields_.positive(*camera, "exposure_us", settings).value_or(0);
+  manifest_.camera.gain = fields_.positive(*camera, "gain", settings).value_or(0);
 }
 
 void ManifestParser::parse_response(const Node& camera) {
@@ -228,11 +264,56 @@ std::optional<ImageRef> ManifestParser::parse_image_ref(const Node& parent, cons
   return ImageRef{*file, *sha256};
 }
 
+void ManifestParser::parse_white_reference() {
+  auto white = fields_.string(root_, "white_reference", Need::Required);
+  if (!white)
+    return;
+  if (*white == "images")
+    manifest_.white_reference = WhiteReference::Images;
+  else if (*white == "none")
+    manifest_.white_reference = WhiteReference::None;
+  else
+    fields_.problem("white_reference", "expected \"images\" or \"none\", got \"" + *white + "\"");
+}
+
+void ManifestParser::parse_white_images(const Node& images) {
+  if (manifest_.white_reference == WhiteReference::Images) {
+    parse_lamp_images(images, "white", manifest_.white, false);
+    return;
+  }
+  // Images the manifest says do not exist would be ignored by some readers
+  // and used by others: refuse the contradiction.
+  if (images.value->contains("white"))
+    fields_.problem("images.white",
+                    "white_reference is \"none\", so there must be no white images");
+}
+
+bool ManifestParser::is_lamp_key(const std::string& name) const {
+  if (!v2_)
+    return standard_azimuth_deg(name).has_value();
+  return std::any_of(manifest_.lamps.begin(), manifest_.lamps.end(),
+                     [&](const SessionLamp& lamp) { return lamp.name == name; });
+}
+
+// The lamps every image block must cover: the eight standard ones in version
+// 1 (in their standard order), the manifest's own lamps in version 2.
+std::vector<std::string> ManifestParser::expected_lamps() const {
+  std::vector<std::string> names;
+  if (v2_) {
+    for (const auto& lamp : manifest_.lamps)
+      names.push_back(lamp.name);
+  } else {
+    for (const auto& direction : kStandardDirections)
+      names.emplace_back(direction.name);
+  }
+  return names;
+}
+
 void ManifestParser::parse_images() {
   auto images = fields_.object(root_, "images", Need::Required);
   if (!images)
     return;
-  parse_lamp_images(*images, "white", manifest_.white, false);
+  parse_white_images(*images);
   parse_lamp_images(*images, "target", manifest_.target, manifest_.state != "complete");
   manifest_.dark = parse_image_ref(*images, "dark", Need::Optional);
 }
@@ -245,10 +326,11 @@ void ManifestParser::parse_lamp_images(const Node& images, const std::string& ke
     return;
   check_image_coverage(*block, key, may_be_incomplete);
   for (const auto& [lamp, entry] : block->value->items()) {
-    if (!standard_azimuth_deg(lamp)) {
-      fields_.problem(member_path(block->path, lamp), "image for an unknown lamp \"" + lamp +
-                                                          "\" (lamps are " +
-                                                          standard_direction_names() + ")");
+    if (!is_lamp_key(lamp)) {
+      const std::string known =
+          v2_ ? "it is not in lamps" : std::string("lamps are ") + standard_direction_names();
+      fields_.problem(member_path(block->path, lamp),
+                      "image for an unknown lamp \"" + lamp + "\" (" + known + ")");
       continue;
     }
     if (auto ref = parse_image_ref(*block, lamp, Need::Required))
@@ -259,12 +341,12 @@ void ManifestParser::parse_lamp_images(const Node& images, const std::string& ke
 void ManifestParser::check_image_coverage(const Node& block, const std::string& key,
                                           bool may_be_incomplete) {
   using Kind = FormatProblem::Kind;
-  for (const auto& direction : kStandardDirections) {
-    if (block.value->contains(direction.name))
+  for (const auto& lamp : expected_lamps()) {
+    if (block.value->contains(lamp))
       continue;
     const std::string why =
         may_be_incomplete ? " (not captured yet: the session is " + manifest_.state + ")" : "";
-    fields_.problem("images." + key, std::string("no image for lamp ") + direction.name + why,
+    fields_.problem("images." + key, "no image for lamp " + lamp + why,
                     may_be_incomplete ? Kind::Incomplete : Kind::Malformed);
   }
 }

@@ -96,23 +96,39 @@ class ImageLoader {
   std::vector<FileSize> sizes_;
 };
 
-void load_lamp_images(ImageLoader& loader, const std::map<std::string, ImageRef>& refs,
+// The standard lamps first, in their standard order, then any other lamp in
+// the manifest's order: the order decides which image a size mismatch is
+// measured against, and keeps version 1's messages as they were.
+std::vector<std::string> loading_order(const SessionManifest& manifest) {
+  std::vector<std::string> order;
+  for (const auto& direction : kStandardDirections)
+    order.emplace_back(direction.name);
+  for (const auto& lamp : manifest.lamps) {
+    if (!standard_azimuth_deg(lamp.name))
+      order.push_back(lamp.name);
+  }
+  return order;
+}
+
+void load_lamp_images(ImageLoader& loader, const std::vector<std::string>& order,
+                      const std::map<std::string, ImageRef>& refs,
                       std::map<std::string, cv::Mat>& images) {
-  for (const auto& direction : kStandardDirections) {
-    const auto ref = refs.find(direction.name);
+  for (const auto& lamp : order) {
+    const auto ref = refs.find(lamp);
     if (ref == refs.end())
       continue;
     cv::Mat image = loader.load(ref->second);
     if (!image.empty())
-      images[direction.name] = image;
+      images[lamp] = image;
   }
 }
 
 void load_images(const SessionManifest& manifest, const fs::path& folder, SessionImages& images,
                  std::vector<FormatProblem>& problems) {
   ImageLoader loader(folder, problems);
-  load_lamp_images(loader, manifest.white, images.white);
-  load_lamp_images(loader, manifest.target, images.target);
+  const auto order = loading_order(manifest);
+  load_lamp_images(loader, order, manifest.white, images.white);
+  load_lamp_images(loader, order, manifest.target, images.target);
   if (manifest.dark)
     images.dark = loader.load(*manifest.dark);
   if (const auto& board = manifest.geometry.checkerboard; board && !board->image.empty())

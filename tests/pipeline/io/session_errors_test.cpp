@@ -176,11 +176,11 @@ TEST_F(SessionErrors, BadResponse) {
 }
 
 TEST_F(SessionErrors, UnknownFormatVersion) {
-  edit([](json& session) { session["format"] = "horizon-session/2"; });
+  edit([](json& session) { session["format"] = "horizon-session/3"; });
   EXPECT_THAT(problems(), ElementsAre(problem("session.json",
                                               "format: unsupported version "
-                                              "\"horizon-session/2\"; this reader knows "
-                                              "horizon-session/1")));
+                                              "\"horizon-session/3\"; this reader knows "
+                                              "horizon-session/1 and horizon-session/2")));
 }
 
 TEST_F(SessionErrors, AMapsManifestIsNotASession) {

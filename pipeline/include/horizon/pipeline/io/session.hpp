@@ -1,7 +1,8 @@
 #pragma once
 
-// The session folder (format "horizon-session/1", DESIGN.md "Formats" and
-// docs/formats.md): what a capture produces and `horizon process` reads.
+// The session folder (formats "horizon-session/1" and "horizon-session/2",
+// DESIGN.md "Formats" and docs/formats.md): what a capture or an import
+// produces and `horizon process` reads.
 
 #include <filesystem>
 #include <map>
@@ -15,14 +16,25 @@
 
 namespace horizon::pipeline {
 
+// Version 1 is what the daemon captures: the eight standard lamps, each with a
+// white reference. Version 2 is what `horizon import` writes: any three or
+// more uniquely named lamps, a white reference or explicitly none, and camera
+// settings that may be unknown. A version-1 reader refuses version 2 rather
+// than misread it (docs/formats.md, "Versions").
 inline constexpr const char* kSessionFormat = "horizon-session/1";
+inline constexpr const char* kSessionFormatV2 = "horizon-session/2";
 inline constexpr const char* kSessionManifestFile = "session.json";
+
+// Whether `format` is a version this code reads.
+bool is_known_session_format(const std::string& format);
 
 // Every struct below keeps the keys of session.json it does not model in
 // `extra` (nested objects included), so a rewrite never loses them.
 
 struct SessionLamp {
-  std::string name;  // N, NE, ... NW
+  // N, NE, ... NW in version 1; in version 2 any unique name of letters,
+  // digits, '-', '_' and '.' (it names the lamp's image files).
+  std::string name;
   cv::Vec3d position_mm;
   nlohmann::json extra = nlohmann::json::object();
 
@@ -41,6 +53,8 @@ struct CameraResponse {
 struct SessionCamera {
   CameraResponse response;
   double black_level = 0.0;  // fraction of full scale, in [0, 1)
+  // Required (> 0) in version 1; version 2 may leave them unknown, which
+  // reads back as 0 and is written as an absent key.
   double exposure_us = 0.0;
   double gain = 1.0;
 
@@ -73,6 +87,10 @@ struct ImageRef {
   bool operator==(const ImageRef&) const = default;
 };
 
+// Whether the session has white reference images. Version 1 always has;
+// version 2 says so in "white_reference": "images" or "none".
+enum class WhiteReference { Images, None };
+
 struct SessionManifest {
   std::string format = kSessionFormat;
   std::string id;
@@ -81,7 +99,8 @@ struct SessionManifest {
   std::vector<SessionLamp> lamps;
   SessionCamera camera;
   SessionGeometry geometry;
-  std::map<std::string, ImageRef> white;   // by lamp name
+  WhiteReference white_reference = WhiteReference::Images;
+  std::map<std::string, ImageRef> white;   // by lamp name; empty when None
   std::map<std::string, ImageRef> target;  // by lamp name
   std::optional<ImageRef> dark;
   // Every other key of session.json, at any depth (e.g. camera.model,

@@ -20,6 +20,10 @@ void add_check_config_command(CLI::App& app, Action& run);
 // `horizon inspect FOLDER [--json]`: check and summarise a session or maps folder.
 void add_inspect_command(CLI::App& app, Action& run);
 
+// `horizon import IMAGES_DIR --lights FILE --out SESSION ...`: make a session
+// folder of an existing dome capture (docs/formats.md, "Importing a dome capture").
+void add_import_command(CLI::App& app, Action& run);
+
 // `horizon process SESSION --out DIR`: run the pipeline offline.
 void add_process_command(CLI::App& app, Action& run);
 

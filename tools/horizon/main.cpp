@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add_client_commands(app, run);
   add_eval_command(app, run);
   add_hw_check_command(app, run);
+  add_import_command(app, run);
   add_inspect_command(app, run);
   add_process_command(app, run);
   add_relight_command(app, run);

@@ -170,10 +170,18 @@ void print_summary(std::ostream& out, const Session& session,
   print_field(out, "created", manifest.created);
   print_field(out, "images", images_text(session.images));
   print_field(out, "dark", manifest.dark ? "yes (" + manifest.dark->file + ")" : "no");
+  // A version-2 session (an import) may not know its exposure or gain (0).
+  const std::string exposure =
+      camera.exposure_us > 0 ? fixed(camera.exposure_us, 0) + " us" : std::string("unknown");
+  const std::string gain = camera.gain > 0 ? fixed(camera.gain, 2) : std::string("unknown");
   print_field(out, "camera",
               "response " + response_text(camera.response) + ", black level " +
-                  fixed(camera.black_level, 4) + ", exposure " + fixed(camera.exposure_us, 0) +
-                  " us, gain " + fixed(camera.gain, 2));
+                  fixed(camera.black_level, 4) + ", exposure " + exposure + ", gain " + gain);
+  if (manifest.format != pipeline::kSessionFormat)
+    print_field(
+        out, "format",
+        manifest.format + ", white reference " +
+            (manifest.white_reference == pipeline::WhiteReference::Images ? "images" : "none"));
   print_geometry(out, manifest.geometry);
   print_lamps(out, manifest);
   for (const auto& problem : incomplete)

@@ -66,7 +66,7 @@ std::string dome_lp(const std::vector<DomeLight>& lights) {
   for (std::size_t i = 0; i < lights.size(); ++i) {
     const cv::Vec3d d = dome_direction(lights[i]);
     std::ostringstream numbers;
-    numbers.precision(9);
+    numbers.precision(17);  // so positions can be compared to 1e-6 mm
     numbers << d[0] << " " << d[1] << " " << d[2];
     std::string text = numbers.str();
     std::replace(text.begin(), text.end(), '.', ',');
@@ -113,8 +113,8 @@ class Import : public ::testing::Test {
   ImportRequest request;
 };
 
-// Positions go through JSON as doubles (exact round trip); 1e-6 mm allows
-// only the rounding of direction x 1e6.
+// The .lp holds 17 digits and JSON round-trips doubles exactly, so 1e-6 mm
+// at 1e6 mm allows only the rounding of the normalisation (~1e-10 mm).
 constexpr double kPositionTolMm = 1e-6;
 
 TEST_F(Import, CompassPicksTheEightAndTheSessionReadsBack) {

@@ -144,7 +144,7 @@ TEST(SessionV1, KeepsItsRules) {
     EXPECT_THAT(error.problems(), Contains(v2_problem("lamps[0].name: \"L01\" is not a standard "
                                                       "lamp name")));
     EXPECT_THAT(error.problems(),
-                Contains(v2_problem("camera.exposure_us: required key is missing")));
+                Contains(v2_problem("camera.exposure_us: must be greater than 0")));
   }
   // ...and writes no white_reference key, so version-1 bytes stay as they were.
   write_session(folder.path(), tiny_manifest(), tiny_images());

@@ -155,6 +155,22 @@ TEST_F(StoreRecovery, AnUnreadableManifestIsReportedAndLeftAsItIs) {
   EXPECT_EQ(file_hashes(folder(cancelled_)), before);
 }
 
+// An imported session (horizon import) copied among the daemon's is not one
+// the store can resume or re-capture: reported, and left as it is.
+TEST_F(StoreRecovery, AVersion2SessionIsNotTheStores) {
+  json imported = manifest(complete_);
+  imported["format"] = "horizon-session/2";
+  imported["white_reference"] = "images";
+  write_text(folder(complete_) / "session.json", imported.dump(2));
+  const auto before = file_hashes(folder(complete_));
+  reopen();
+  ASSERT_THAT(store_->recovery().unreadable, SizeIs(1));
+  EXPECT_THAT(store_->recovery().unreadable[0],
+              HasSubstr("is a horizon-session/2 session (an import); the daemon's store holds "
+                        "only horizon-session/1 sessions it captured"));
+  EXPECT_EQ(file_hashes(folder(complete_)), before);
+}
+
 TEST_F(StoreRecovery, AManifestWhoseIdIsNotItsFoldersNameIsUnreadable) {
   fs::rename(folder(cancelled_), folder("renamed"));
   reopen();

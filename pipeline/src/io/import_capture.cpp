@@ -191,6 +191,14 @@ ImportReport Importer::run() {
   // its black level is taken as 0: a dome's images come already developed.
   manifest.camera = {reader_.response(), 0.0, 0.0, 0.0};
   manifest.extra["import"] = provenance();
+  if (lights_.dome_diameter_mm && lights_.kind == LightKind::Directions &&
+      request_.distance_mm == kDirectionalDistanceMm) {
+    std::ostringstream hint;
+    hint << "the .dome gives a diameter of " << *lights_.dome_diameter_mm
+         << " mm; its directions were placed at 1e6 mm (directional). Pass --distance-mm "
+         << *lights_.dome_diameter_mm / 2 << " to place them on the dome instead";
+    report_.warnings.push_back(hint.str());
+  }
   write_session_manifest(staging_, manifest);
   return report_;
 }

@@ -215,6 +215,34 @@ TEST_F(Import, DomeLights3dMatchedByOrderWith16BitLinearImages) {
               0.0722 * 4000 + 0.7152 * 2000 + 0.2126 * 3000, 1.0);
 }
 
+// JPEG is 8-bit and display-encoded: sRGB unless --response says otherwise.
+TEST_F(Import, JpegIsSrgbUnlessTold) {
+  fs::remove_all(images);
+  fs::create_directories(images);
+  std::string lp = "8\n";
+  for (int k = 0; k < 8; ++k) {
+    const std::string name = "c" + std::to_string(k) + ".JPG";
+    ASSERT_TRUE(cv::imwrite((images / name).string(), dome_image(static_cast<std::size_t>(k))));
+    const cv::Vec3d d = dome_direction({45.0 * k, 40.0});
+    lp += name + " " + std::to_string(d[0]) + " " + std::to_string(d[1]) + " " +
+          std::to_string(d[2]) + "\n";
+  }
+  write_text(light_file, lp);
+  import_capture(request);
+  const Session session = read_session(request.out);
+  EXPECT_EQ(session.manifest.camera.response.kind, Response::Srgb);
+  EXPECT_EQ(session.manifest.extra.at("import").at("response_from"), "default for 8-bit images");
+  EXPECT_EQ(session.manifest.lamps[2].extra.at("source_file"), "c2.JPG");
+  EXPECT_EQ(session.images.target.at("E").type(), CV_16UC1);
+
+  request.out = scratch / "gamma";
+  request.response = CameraResponse{Response::Gamma, 2.2};
+  import_capture(request);
+  const SessionManifest gamma = read_session(request.out).manifest;
+  EXPECT_EQ(gamma.camera.response, (CameraResponse{Response::Gamma, 2.2}));
+  EXPECT_EQ(gamma.extra.at("import").at("response_from"), "--response");
+}
+
 TEST_F(Import, AnImageOfAnotherSizeIsRefusedAndNothingIsWritten) {
   cv::imwrite((images / dome_image_name(13)).string(), dome_image(13, {30, 24}));
   EXPECT_EQ(import_error(), (images / dome_image_name(13)).string() +

@@ -172,6 +172,59 @@ double lowest_lamp_sine(const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33
   return lowest - kFloatMargin;
 }
 
+constexpr int kAgreementPasses = 8;
+
+using DirectionRows = std::array<float*, kDirections>;
+using MaskRows = std::array<const std::uint8_t*, kDirections>;
+
+// One pass of the agreement at one pixel (docs/pipeline.md): each lamp's
+// observation, in lamp order, with the smallest change of the two maps
+// around its azimuth. Returns whether anything changed.
+bool agree_at_pixel(const DirectionRows& h, const MaskRows& cast_row, const MaskRows& valid_row,
+                    const MaskRows& shadow_row, int col, float highest,
+                    const std::vector<cv::Vec3d>& lamps_mm, cv::Vec2f p, double margin_deg,
+                    double every_lamp_above_deg) {
+  const bool lit_agrees = highest == 0.0F || highest + margin_deg < every_lamp_above_deg;
+  // A lit pixel whose every horizon is below its lamp needs nothing.
+  const double highest_sine = std::sin((highest + margin_deg) / kDegrees);
+  bool changed = false;
+  for (size_t lamp = 0; lamp < kDirections; ++lamp) {
+    const bool cast = cast_row[lamp][col] != 0;
+    if (!cast && lit_agrees)
+      continue;
+    const bool lit = !cast && valid_row[lamp][col] && !shadow_row[lamp][col];
+    if (!cast && !lit)
+      continue;
+    const LampRay ray = lamp_ray(lamps_mm[lamp], p[0], p[1]);
+    if (lit && highest_sine < ray.direction[2])
+      continue;
+    const double elevation = std::asin(ray.direction[2]) * kDegrees;
+    const detail::AzimuthBracket bracket =
+        detail::azimuth_bracket(std::atan2(ray.direction[0], ray.direction[1]) * kDegrees);
+    const double wb = bracket.weight;
+    const double wa = 1.0 - wb;
+    float& ha = h[static_cast<size_t>(bracket.lower)][col];
+    float& hb = h[static_cast<size_t>(bracket.upper)][col];
+    const double seen = wa * ha + wb * hb;
+    // The smallest change of the two maps (least squares) that makes
+    // their interpolation agree with the lamp's observation.
+    double change = 0.0;
+    if (cast && seen < elevation + margin_deg)
+      change = elevation + margin_deg - seen;
+    else if (lit && seen > elevation - margin_deg)
+      change = std::max(0.0, elevation - margin_deg) - seen;
+    if (change != 0.0) {
+      const double norm = wa * wa + wb * wb;
+      const float a = static_cast<float>(std::clamp(ha + change * wa / norm, 0.0, 90.0));
+      const float b = static_cast<float>(std::clamp(hb + change * wb / norm, 0.0, 90.0));
+      changed = changed || a != ha || b != hb;
+      ha = a;
+      hb = b;
+    }
+  }
+  return changed;
+}
+
 // Makes the maps agree with what each lamp's image showed at each pixel,
 // interpolated toward that lamp the way relighting interpolates them.
 void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
@@ -208,53 +261,23 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
         shadow_row[k] = shadows[k].shadow.ptr<std::uint8_t>(row);
       }
       for (int col = 0; col < size.width; ++col) {
-        const float highest = highest_at[col];
         // Then only cast shadow can disagree (as without any horizon).
-        const bool lit_agrees = highest == 0.0F || highest + margin_deg < every_lamp_above_deg;
+        const bool lit_agrees =
+            highest_at[col] == 0.0F || highest_at[col] + margin_deg < every_lamp_above_deg;
         if (lit_agrees && !any_cast[col])
           continue;
-        // The world position and the highest horizon's sine only where a
-        // lamp's observation has to be checked (most pixels need neither).
-        cv::Vec2f p;
-        double highest_sine = 0.0;
-        bool prepared = false;
-        for (int k = 0; k < kDirections; ++k) {
-          const auto lamp = static_cast<size_t>(k);
-          const bool cast = cast_row[lamp][col] != 0;
-          if (!cast && lit_agrees)
-            continue;
-          const bool lit = !cast && valid_row[lamp][col] && !shadow_row[lamp][col];
-          if (!cast && !lit)
-            continue;
-          if (!prepared) {
-            p = world_mm.ptr<cv::Vec2f>(row)[col];
-            // A lit pixel whose every horizon is below its lamp needs nothing.
-            highest_sine = std::sin((highest + margin_deg) / kDegrees);
-            prepared = true;
-          }
-          const LampRay ray = lamp_ray(lamps_mm[static_cast<size_t>(k)], p[0], p[1]);
-          if (lit && highest_sine < ray.direction[2])
-            continue;
-          const double elevation = std::asin(ray.direction[2]) * kDegrees;
-          const detail::AzimuthBracket bracket =
-              detail::azimuth_bracket(std::atan2(ray.direction[0], ray.direction[1]) * kDegrees);
-          const double wb = bracket.weight;
-          const double wa = 1.0 - wb;
-          float& ha = h[static_cast<size_t>(bracket.lower)][col];
-          float& hb = h[static_cast<size_t>(bracket.upper)][col];
-          const double seen = wa * ha + wb * hb;
-          // The smallest change of the two maps (least squares) that makes
-          // their interpolation agree with the lamp's observation.
-          double change = 0.0;
-          if (cast && seen < elevation + margin_deg)
-            change = elevation + margin_deg - seen;
-          else if (lit && seen > elevation - margin_deg)
-            change = std::max(0.0, elevation - margin_deg) - seen;
-          if (change != 0.0) {
-            const double norm = wa * wa + wb * wb;
-            ha = static_cast<float>(std::clamp(ha + change * wa / norm, 0.0, 90.0));
-            hb = static_cast<float>(std::clamp(hb + change * wb / norm, 0.0, 90.0));
-          }
+        // One lamp's correction can undo another's where their azimuths
+        // share a pair of maps (a dome's lamps stand off the standard
+        // azimuths): the corrections are repeated, each a projection onto
+        // one lamp's constraint, until none changes anything.
+        float highest = highest_at[col];
+        for (int pass = 0; pass < kAgreementPasses; ++pass) {
+          if (!agree_at_pixel(h, cast_row, valid_row, shadow_row, col, highest, lamps_mm,
+                              world_mm.ptr<cv::Vec2f>(row)[col], margin_deg, every_lamp_above_deg))
+            break;
+          highest = 0.0F;
+          for (size_t k = 0; k < kDirections; ++k)
+            highest = std::max(highest, h[k][col]);
         }
       }
     }

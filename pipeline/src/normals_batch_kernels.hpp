@@ -113,10 +113,13 @@ void fit_used_lamps(PixelBatch& b) {
 // A lamp seen at a grazing angle wins (the first such); otherwise, of the
 // lamps whose ratio of observed to leave-one-out prediction is below the
 // shadow limit (a shadow) or above the highlight limit (a specular glint),
-// the one farthest from its prediction, as a factor either way: a shadowed
-// lamp cannot hide by pulling the fit toward itself, and a glint, which pulls
-// the fit toward its lamp so that the opposite lamps look dark, goes before
-// them. A lamp no other lamp constrains (leverage near 1) is never chosen.
+// the one farthest from that prediction in units of light, the one whose
+// removal leaves the others most consistent. A shadowed lamp cannot hide by
+// pulling the fit toward itself; a glint pulls the fit toward its lamp, so
+// that a low lamp opposite (a small value, sensitive to the normal) looks
+// dark by a large factor but a small amount of light, and goes first; lamps
+// in shadow, missing most of their light, go before the lit ones they make
+// look bright. A lamp no other lamp constrains (leverage near 1) is never chosen.
 void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
   const int n = b.size;
   for (int i = 0; i < n; ++i) {
@@ -127,7 +130,7 @@ void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
     const float grazing = limits.min_cosine * norm_of(gx, gy, gz);
     std::int32_t first_grazing = -1;
     std::int32_t farthest = -1;
-    float farthest_factor = 1.0f;
+    float farthest_departure = -1.0f;
 #pragma GCC unroll 8
     for (int k = 0; k < kMaxLamps; ++k) {
       const float x = b.lx[k][i], y = b.ly[k][i], z = b.lz[k][i], v = b.value[k][i];
@@ -142,11 +145,12 @@ void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
       const float ratio = v / by_others;
       const std::int32_t dark = ratio < limits.shadow_ratio;
       const std::int32_t bright = ratio > limits.highlight_ratio;
-      // How many times off the prediction (+inf for a black value).
-      const float factor = dark != 0 ? by_others / v : ratio;
+      // How far off the prediction, in units of light: what leaving the lamp
+      // out takes off the fit's squared error is this squared times (1 - leverage).
+      const float departure = __builtin_fabsf(v - by_others);
       const bool farther = (in_fit & !(leverage > 0.99f) & (by_others > 0.0f) & (dark | bright) &
-                            (factor > farthest_factor)) != 0;
-      farthest_factor = farther ? factor : farthest_factor;
+                            (departure > farthest_departure)) != 0;
+      farthest_departure = farther ? departure : farthest_departure;
       farthest = farther ? k : farthest;
     }
     b.worst[i] = first_grazing >= 0 ? first_grazing : farthest;

@@ -110,8 +110,9 @@ LightResult result_of(const std::string& group, int captured, std::optional<doub
 
 // A light from the west (the image's left): shadows run to the right. A
 // 4 px occluder column at cols 4-7, rows 2-7 casts a true shadow of 10 px
-// (cols 8-17) on rows 2-7; the prediction starts 1 px late and is 6 px long
-// on rows 2-4 (error 4/10), exact on rows 5-6, and missing on row 7 (error 1).
+// (cols 8-17) on rows 2-7; the prediction starts 1 px late and ends at col 14
+// on rows 2-4 (read from the true start: 7 px, error 3/10), is exact on rows
+// 5-6, and is missing on row 7 (error 1).
 TEST(ShadowLengths, AlongLinesAwayFromTheLight) {
   const cv::Size size(30, 10);
   const cv::Mat mask = rect_mask(size, {0, 0, 30, 10});
@@ -125,29 +126,31 @@ TEST(ShadowLengths, AlongLinesAwayFromTheLight) {
   std::sort(errors.begin(), errors.end());
   EXPECT_FLOAT_EQ(errors[0], 0.0f);
   EXPECT_FLOAT_EQ(errors[1], 0.0f);
-  EXPECT_FLOAT_EQ(errors[2], 0.4f);
-  EXPECT_FLOAT_EQ(errors[4], 0.4f);
+  EXPECT_FLOAT_EQ(errors[2], 0.3f);
+  EXPECT_FLOAT_EQ(errors[4], 0.3f);
   EXPECT_FLOAT_EQ(errors[5], 1.0f);
-  EXPECT_NEAR(s.length_error, 0.4, 1e-6);  // the nearest rank below the middle
+  EXPECT_NEAR(s.length_error, 0.3, 1e-6);  // the nearest rank below the middle
 }
 
-TEST(ShadowLengths, RunsCutByTheEdgeOrTheMaskAreNotMeasured) {
+TEST(ShadowLengths, RunsCutByTheEdgeAreNotMeasured) {
   const cv::Size size(20, 6);
   cv::Mat mask = rect_mask(size, {0, 0, 20, 6});
-  cv::Mat truth = rect_mask(size, {10, 0, 10, 3});  // reaches the right edge
-  truth(cv::Rect(3, 4, 5, 1)).setTo(255);           // ends inside: measured
-  mask.at<uchar>(4, 6) = 0;                         // ...unless the mask cuts it
-  ShadowScores s = shadow_scores(truth, truth, mask);
-  add_shadow_lengths(s, truth, truth, mask, {1.0, 0.0});
-  EXPECT_EQ(s.length_runs, 0);
-  mask.at<uchar>(4, 6) = 255;
-  add_shadow_lengths(s, truth, truth, mask, {1.0, 0.0});
-  EXPECT_EQ(s.length_runs, 1);
-  EXPECT_DOUBLE_EQ(s.length_error, 0.0);
+  cv::Mat truth = rect_mask(size, {10, 0, 10, 3});  // reaches the right edge: not measured
+  truth(cv::Rect(3, 4, 5, 1)).setTo(255);           // cols 3-7: measured
+  cv::Mat predicted = truth.clone();
+  predicted.at<uchar>(4, 5) = 0;  // a hole: the predicted shadow ends there
+  ShadowScores s = shadow_scores(predicted, truth, mask);
+  add_shadow_lengths(s, predicted, truth, mask, {1.0, 0.0});
+  ASSERT_EQ(s.length_runs, 1);
+  EXPECT_NEAR(s.length_error, 3.0 / 5.0, 1e-6);
   // A light from the east: the same run starts at col 7, seen from there.
   add_shadow_lengths(s, cv::Mat::zeros(size, CV_8UC1), truth, mask, {-1.0, 0.0});
   EXPECT_EQ(s.length_runs, 1);
   EXPECT_DOUBLE_EQ(s.length_error, 1.0);  // nothing predicted
+  // Starts outside the mask are not measured.
+  mask.at<uchar>(4, 7) = 0;
+  add_shadow_lengths(s, truth, truth, mask, {-1.0, 0.0});
+  EXPECT_EQ(s.length_runs, 0);
 }
 
 TEST(ShadowLengths, GroupsPoolTheirLightsRuns) {

@@ -139,6 +139,10 @@ struct LightClock {
   double relight_s = 0.0;
 };
 
+// Shadow lengths are measured behind objects at least this tall (1 mm: a
+// coin's rim, a stack of card, a string), not behind a texture's pits.
+constexpr double kObjectStepMm = 1.0;
+
 // The image direction away from the light at the view's centre, as its
 // shadows run (the homography's tilt and the lamp's own position included).
 cv::Point2d away_from_light(const SyntheticCapture& capture, const EvaluationLight& light) {
@@ -173,7 +177,8 @@ LightResult score_light(const SyntheticCapture& capture, const EvaluationLight& 
     }
     const pipeline::RelitImage relit = pipeline::relight(set.maps, light.light);
     ShadowScores scores = shadow_scores(relit.cast_shadow, truth.cast, mask);
-    add_shadow_lengths(scores, relit.cast_shadow, truth.cast, mask, away);
+    add_shadow_lengths(scores, relit.cast_shadow, truth.cast, mask, away,
+                       {&capture.truth.height_mm, kObjectStepMm});
     result.scores.emplace_back(std::move(scores));
   }
   clock.relight_s += seconds_since(start);

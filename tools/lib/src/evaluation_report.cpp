@@ -178,8 +178,8 @@ nlohmann::json to_json(const Evaluation& evaluation) {
         {"false", "|P and not T| / |not T|"},
         {"length_error",
          "median |L_P - L_T| / L_T of cast-shadow lengths along lines away from the light, from "
-         "where each true shadow starts (runs of 3 px or more, not cut by the image or the "
-         "mask)"}}},
+         "where each true shadow starts behind an object at least 1 mm tall to where each "
+         "shadow ends (runs of 3 px or more, not cut by the image or the mask)"}}},
       {"map_sets", sets},
       {"lights", lights},
       {"groups", groups},

@@ -104,36 +104,60 @@ class LineWalk {
   cv::Size size_;
 };
 
-// Steps of shadow in `shadow` from step `from` on, up to its end or to
-// where the image's edge or the mask cuts it (`cut` says which).
-int run_length(const cv::Mat& shadow, const cv::Mat& mask, const LineWalk& walk, int from,
-               bool& cut) {
+// Steps of the true shadow from step 0 to its end; -1 when the image's edge
+// cuts it (its length is unknown).
+int true_run(const cv::Mat& truth, const LineWalk& walk) {
   cv::Point p;
-  int length = 0;
-  while (true) {
-    cut = !walk.at(from + length, p) || !mask.at<uchar>(p);
-    if (cut || !shadow.at<uchar>(p))
+  for (int length = 0;; ++length) {
+    if (!walk.at(length, p))
+      return -1;
+    if (!truth.at<uchar>(p))
       return length;
-    ++length;
   }
 }
 
-// The predicted run from the first predicted shadow pixel within 2 px of
-// step 0 (a run that begins farther back is measured from 2 px back).
-int predicted_run(const cv::Mat& predicted, const cv::Mat& mask, const LineWalk& walk) {
+// Where the predicted shadow along the line ends, counted from the true
+// shadow's start, as a ruler laid from the object's edge reads it: from the
+// first predicted shadow pixel between 2 px before the start and 2 px past
+// the true run's end, to the first pixel it predicts lit. 0 when nothing is
+// predicted there.
+int predicted_length(const cv::Mat& predicted, const LineWalk& walk, int true_length) {
   cv::Point p;
-  for (int from = -2; from <= 2; ++from) {
-    bool cut = false;
-    if (walk.at(from, p) && predicted.at<uchar>(p))
-      return run_length(predicted, mask, walk, from, cut);
+  for (int from = -2; from <= true_length + 2; ++from) {
+    if (!walk.at(from, p) || !predicted.at<uchar>(p))
+      continue;
+    int end = from + 1;
+    while (walk.at(end, p) && predicted.at<uchar>(p))
+      ++end;
+    return std::max(0, end);
   }
   return 0;
 }
 
+// Whether the object before a run's start (up to 3 px toward the light)
+// stands at least the step above it.
+bool tall_enough(const Occluders& occluders, const LineWalk& walk) {
+  if (occluders.height_mm == nullptr)
+    return true;
+  const cv::Mat& h = *occluders.height_mm;
+  cv::Point start, p;
+  walk.at(0, start);
+  float highest = h.at<float>(start);
+  for (int i = -3; i < 0; ++i) {
+    if (walk.at(i, p))
+      highest = std::max(highest, h.at<float>(p));
+  }
+  return highest - h.at<float>(start) >= occluders.min_step_mm;
+}
+
 }  // namespace
 
-void add_shadow_lengths(ShadowScores& scores, const cv::Mat& predicted, const cv::Mat& truth,
-                        const cv::Mat& mask, cv::Point2d away_px, int min_length_px) {
+void add_shadow_lengths(ShadowScores& scores, const cv::Mat& predicted_mask, const cv::Mat& truth,
+                        const cv::Mat& mask, cv::Point2d away_px, Occluders occluders,
+                        int min_length_px) {
+  if (occluders.height_mm != nullptr &&
+      (occluders.height_mm->type() != CV_32FC1 || occluders.height_mm->size() != truth.size()))
+    throw std::invalid_argument("add_shadow_lengths: heights must be CV_32FC1 the masks' size");
   const double norm = std::hypot(away_px.x, away_px.y);
   if (norm <= 0.0)
     throw std::invalid_argument("add_shadow_lengths: the direction away from the light is zero");
@@ -147,13 +171,12 @@ void add_shadow_lengths(ShadowScores& scores, const cv::Mat& predicted, const cv
       cv::Point before;
       if (!walk.at(-1, before) || truth.at<uchar>(before))
         continue;  // not where a cast shadow starts, seen from the light
-      bool cut = false;
-      const int true_length = run_length(truth, mask, walk, 0, cut);
-      if (cut || true_length < min_length_px)
+      const int true_length = true_run(truth, walk);
+      if (true_length < min_length_px || !tall_enough(occluders, walk))
         continue;
-      const int predicted_length = predicted_run(predicted, mask, walk);
-      scores.length_errors.push_back(static_cast<float>(std::abs(predicted_length - true_length)) /
-                                     true_length);
+      const int predicted = predicted_length(predicted_mask, walk, true_length);
+      scores.length_errors.push_back(static_cast<float>(std::abs(predicted - true_length)) /
+                                     static_cast<float>(true_length));
     }
   }
   scores.length_runs = static_cast<int>(scores.length_errors.size());

@@ -53,16 +53,27 @@ struct ShadowScores {
 ShadowScores shadow_scores(const cv::Mat& predicted, const cv::Mat& truth, const cv::Mat& mask);
 
 // Measures shadow lengths along lines away from the light: from every pixel
-// where a true cast shadow starts (the pixel before it toward the light,
-// `away_px` being the image direction away from it, is not in cast shadow:
-// lit, or the occluder's own attached side), the true
-// run is walked to its end; the predicted run is the one that starts within
-// 2 px of the same place, walked the same way (0 when none starts there).
-// Runs shorter than `min_length_px`, and runs cut by the image's edge or by
-// pixels outside `mask`, are not measured. Fills length_error, length_runs
-// and length_errors.
+// of `mask` where a true cast shadow starts (the pixel before it toward the
+// light, `away_px` being the image direction away from it, is not in cast
+// shadow: lit, or the occluder's own attached side), the true run is walked
+// to its end; the predicted length is from the same start to where the
+// predicted shadow on that line ends, as a ruler laid from the object's edge
+// reads it (from the first predicted shadow pixel between 2 px before the
+// start and 2 px past the true end to the first pixel predicted lit; 0 when
+// none). Both walks read every pixel, in the mask or not: a shadow is
+// measured where it is. Runs shorter than `min_length_px` or cut by the
+// image's edge are not measured. With `occluders` (the true height in mm,
+// CV_32FC1, and a step), only shadows of objects standing at least
+// `min_step_mm` above where their shadow starts (the highest of the 3 pixels
+// before it) are measured: an object's shadow, not a texture's. Fills
+// length_error, length_runs and length_errors.
+struct Occluders {
+  const cv::Mat* height_mm = nullptr;
+  double min_step_mm = 0.0;
+};
 void add_shadow_lengths(ShadowScores& scores, const cv::Mat& predicted, const cv::Mat& truth,
-                        const cv::Mat& mask, cv::Point2d away_px, int min_length_px = 3);
+                        const cv::Mat& mask, cv::Point2d away_px, Occluders occluders = {},
+                        int min_length_px = 3);
 
 // The mean of each rate over a group of lights (pixel counts are summed;
 // shadow-length errors are pooled and their median taken).

@@ -75,8 +75,14 @@ void collect_lamps(const Session& session, PipelineResult& result) {
     const auto lamp = std::find_if(lamps.begin(), lamps.end(), [&](const SessionLamp& candidate) {
       return candidate.name == name;
     });
-    if (lamp == lamps.end())
-      throw PipelineError("session.json has no lamp " + name);
+    if (lamp == lamps.end()) {
+      // An import with --pick all names its lamps L01, L02, ...: the horizon
+      // stage needs one lamp per compass direction (docs/pipeline.md).
+      throw PipelineError("session.json has no lamp " + name +
+                          ": the pipeline needs the eight compass lamps N, NE, ... NW (" +
+                          std::to_string(lamps.size()) +
+                          " lamps here; import a dome capture with --pick compass)");
+    }
     result.lamp_names.push_back(name);
     result.lamp_positions_mm.push_back(lamp->position_mm);
   }
@@ -206,7 +212,7 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     if (!session.images.dark.empty()) {
       dark = linearise(session.images.dark, session.manifest.camera, params.linearisation).value;
     }
-    if (session.images.white.empty()) {
+    if (session.manifest.white_reference == WhiteReference::None) {
       correct_without_white(session, dark, result, params);
       return;
     }

@@ -76,6 +76,12 @@ done
 lights=$(grep -c '"compared_px"' "$work/report.json")
 [ "$lights" -eq 40 ] || fail "report has $lights lights, expected 40"
 
+echo "a dome capture of the coin, processed without its white references"
+run 0 eval --scene coin-on-foam --rig dome --no-white --seed 2 --size 320x240 --report "$work/coin.json"
+expect_line "scene coin-on-foam, noise realistic, seed 2, 320x240"
+expect_line "no white reference: each lamp's field was estimated from the targets"
+grep -qF '"white_reference": "none"' "$work/coin.json" || fail "the coin's report does not say it had no white"
+
 echo "an existing report is kept without --force"
 cp "$work/report.json" "$work/before.json"
 run 1 eval --scene small-objects --noise none --seed 3 --size 400x300 --report "$work/report.json"

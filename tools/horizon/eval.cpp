@@ -22,6 +22,7 @@ struct EvalOptions {
   SimRigOptions rig;
   fs::path report;
   bool force = false;
+  bool no_white = false;
 };
 
 int run_eval(EvalOptions options) {
@@ -36,7 +37,7 @@ int run_eval(EvalOptions options) {
 
   const auto start = std::chrono::steady_clock::now();
   ProgressBar synth_bar("eval: synth " + rig.bench.scene.name);
-  const tools::SyntheticCapture capture =
+  tools::SyntheticCapture capture =
       tools::synthesize(rig, config.camera, [&](const std::string& image, int index, int total) {
         synth_bar.update(image, static_cast<double>(index) / total);
       });
@@ -44,6 +45,15 @@ int run_eval(EvalOptions options) {
   const double synth_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  if (options.no_white) {
+    // As an imported dome capture without a card: the pipeline estimates
+    // each lamp's field from the targets (docs/pipeline.md).
+    pipeline::SessionManifest& manifest = capture.session.manifest;
+    manifest.format = pipeline::kSessionFormatV2;
+    manifest.white_reference = pipeline::WhiteReference::None;
+    manifest.white.clear();
+    capture.session.images.white.clear();
+  }
   tools::EvaluationOptions evaluation_options;
   evaluation_options.noise = options.rig.noise;
   ProgressBar bar("eval: " + rig.bench.scene.name);
@@ -54,7 +64,12 @@ int run_eval(EvalOptions options) {
   evaluation.evaluation_timings.insert(evaluation.evaluation_timings.begin(), {"synth", synth_s});
 
   std::cout << tools::format_table(evaluation) << std::flush;
-  pipeline::write_file_atomically(options.report, tools::to_json(evaluation).dump(2) + "\n");
+  nlohmann::json report = tools::to_json(evaluation);
+  if (options.no_white) {
+    std::cout << "no white reference: each lamp's field was estimated from the targets\n";
+    report["white_reference"] = "none";
+  }
+  pipeline::write_file_atomically(options.report, report.dump(2) + "\n");
   std::cout << "report written to " << options.report.string() << "\n";
   return kExitOk;
 }
@@ -71,6 +86,9 @@ void add_eval_command(CLI::App& app, Action& run) {
   command->add_option("--report", options->report, "JSON report to write (must not exist)")
       ->required();
   command->add_flag("--force", options->force, "replace --report if it exists");
+  command->add_flag("--no-white", options->no_white,
+                    "process the capture without its white references, as an import without "
+                    "one (each lamp's field estimated from the targets)");
   command->callback([&run, options] { run = [options] { return run_eval(*options); }; });
 }
 

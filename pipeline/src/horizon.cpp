@@ -175,7 +175,7 @@ double lowest_lamp_sine(const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33
 constexpr int kAgreementPasses = 8;
 
 using DirectionRows = std::array<float*, kDirections>;
-using MaskRows = std::array<const std::uint8_t*, kDirections>;
+using MaskRows = std::vector<const std::uint8_t*>;  // one row per lamp
 
 // One pass of the agreement at one pixel (docs/pipeline.md): each lamp's
 // observation, in lamp order, with the smallest change of the two maps
@@ -188,7 +188,7 @@ bool agree_at_pixel(const DirectionRows& h, const MaskRows& cast_row, const Mask
   // A lit pixel whose every horizon is below its lamp needs nothing.
   const double highest_sine = std::sin((highest + margin_deg) / kDegrees);
   bool changed = false;
-  for (size_t lamp = 0; lamp < kDirections; ++lamp) {
+  for (size_t lamp = 0; lamp < lamps_mm.size(); ++lamp) {
     const bool cast = cast_row[lamp][col] != 0;
     if (!cast && lit_agrees)
       continue;
@@ -223,65 +223,6 @@ bool agree_at_pixel(const DirectionRows& h, const MaskRows& cast_row, const Mask
     }
   }
   return changed;
-}
-
-// Makes the maps agree with what each lamp's image showed at each pixel,
-// interpolated toward that lamp the way relighting interpolates them.
-void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
-                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
-                        const cv::Mat& world_mm, double margin_deg) {
-  const cv::Size size = maps[0].elevation_deg.size();
-  // Below every lamp's elevation at every pixel: a lit pixel whose highest
-  // horizon (with the margin) is lower needs no lamp's ray at all.
-  const double lowest = lowest_lamp_sine(lamps_mm, px_to_mm, size);
-  const double every_lamp_above_deg = lowest > 0.0 ? std::asin(lowest) * kDegrees : -1.0;
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
-    cv::Mat highest_row(1, size.width, CV_32FC1);
-    cv::Mat any_cast_row(1, size.width, CV_8UC1);
-    for (int row = rows.start; row < rows.end; ++row) {
-      // Each pixel's highest horizon and whether any lamp saw cast shadow
-      // there, for the whole row at once (OpenCV's vector code), before any
-      // pixel is corrected (a correction changes its own pixel only): most
-      // pixels need nothing more. The maps hold no NaN (atan2 of finite
-      // values, clamps), so cv::max is std::max here.
-      cv::max(maps[0].elevation_deg.row(row), 0.0, highest_row);
-      shadows[0].cast.row(row).copyTo(any_cast_row);
-      for (size_t k = 1; k < kDirections; ++k) {
-        cv::max(highest_row, maps[k].elevation_deg.row(row), highest_row);
-        cv::bitwise_or(any_cast_row, shadows[k].cast.row(row), any_cast_row);
-      }
-      const float* highest_at = highest_row.ptr<float>();
-      const std::uint8_t* any_cast = any_cast_row.ptr<std::uint8_t>();
-      std::array<float*, kDirections> h{};
-      std::array<const std::uint8_t*, kDirections> cast_row{}, valid_row{}, shadow_row{};
-      for (size_t k = 0; k < kDirections; ++k) {
-        h[k] = maps[k].elevation_deg.ptr<float>(row);
-        cast_row[k] = shadows[k].cast.ptr<std::uint8_t>(row);
-        valid_row[k] = shadows[k].valid.ptr<std::uint8_t>(row);
-        shadow_row[k] = shadows[k].shadow.ptr<std::uint8_t>(row);
-      }
-      for (int col = 0; col < size.width; ++col) {
-        // Then only cast shadow can disagree (as without any horizon).
-        const bool lit_agrees =
-            highest_at[col] == 0.0F || highest_at[col] + margin_deg < every_lamp_above_deg;
-        if (lit_agrees && !any_cast[col])
-          continue;
-        // One lamp's correction can undo another's where their azimuths
-        // share a pair of maps (a dome's lamps stand off the standard
-        // azimuths): the corrections are repeated, each a projection onto
-        // one lamp's constraint, until none changes anything.
-        float highest = highest_at[col];
-        for (int pass = 0; pass < kAgreementPasses; ++pass) {
-          if (!agree_at_pixel(h, cast_row, valid_row, shadow_row, col, highest, lamps_mm,
-                              world_mm.ptr<cv::Vec2f>(row)[col], margin_deg, every_lamp_above_deg))
-            break;
-          highest = 0.0F;
-          for (size_t k = 0; k < kDirections; ++k)
-            highest = std::max(highest, h[k][col]);
-        }
-      }
-    }
-  });
 }
 
 }  // namespace
@@ -328,6 +269,73 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
   if (params.agree_with_shadows)
     agree_with_shadows(maps, shadows, lamps_mm, px_to_mm, world_mm, params.agreement_margin_deg);
   return maps;
+}
+
+void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
+                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        const cv::Mat& world_mm, double margin_deg) {
+  if (maps.size() != kDirections || shadows.size() != lamps_mm.size() || shadows.empty())
+    throw std::invalid_argument("the agreement needs the eight maps and one position per lamp");
+  if (world_mm.size() != maps[0].elevation_deg.size() || world_mm.type() != CV_32FC2)
+    throw std::invalid_argument("the agreement needs a CV_32FC2 world position per pixel");
+  for (const LampShadows& lamp : shadows) {
+    if (lamp.cast.size() != world_mm.size() || lamp.valid.size() != world_mm.size() ||
+        lamp.shadow.size() != world_mm.size())
+      throw std::invalid_argument("the agreement needs every lamp's shadows at the maps' size");
+  }
+  const cv::Size size = maps[0].elevation_deg.size();
+  // Below every lamp's elevation at every pixel: a lit pixel whose highest
+  // horizon (with the margin) is lower needs no lamp's ray at all.
+  const double lowest = lowest_lamp_sine(lamps_mm, px_to_mm, size);
+  const double every_lamp_above_deg = lowest > 0.0 ? std::asin(lowest) * kDegrees : -1.0;
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    cv::Mat highest_row(1, size.width, CV_32FC1);
+    cv::Mat any_cast_row(1, size.width, CV_8UC1);
+    for (int row = rows.start; row < rows.end; ++row) {
+      // Each pixel's highest horizon and whether any lamp saw cast shadow
+      // there, for the whole row at once (OpenCV's vector code), before any
+      // pixel is corrected (a correction changes its own pixel only): most
+      // pixels need nothing more. The maps hold no NaN (atan2 of finite
+      // values, clamps), so cv::max is std::max here.
+      cv::max(maps[0].elevation_deg.row(row), 0.0, highest_row);
+      shadows[0].cast.row(row).copyTo(any_cast_row);
+      for (size_t k = 1; k < kDirections; ++k)
+        cv::max(highest_row, maps[k].elevation_deg.row(row), highest_row);
+      for (size_t k = 1; k < shadows.size(); ++k)
+        cv::bitwise_or(any_cast_row, shadows[k].cast.row(row), any_cast_row);
+      const float* highest_at = highest_row.ptr<float>();
+      const std::uint8_t* any_cast = any_cast_row.ptr<std::uint8_t>();
+      DirectionRows h{};
+      for (size_t k = 0; k < kDirections; ++k)
+        h[k] = maps[k].elevation_deg.ptr<float>(row);
+      MaskRows cast_row(shadows.size()), valid_row(shadows.size()), shadow_row(shadows.size());
+      for (size_t k = 0; k < shadows.size(); ++k) {
+        cast_row[k] = shadows[k].cast.ptr<std::uint8_t>(row);
+        valid_row[k] = shadows[k].valid.ptr<std::uint8_t>(row);
+        shadow_row[k] = shadows[k].shadow.ptr<std::uint8_t>(row);
+      }
+      for (int col = 0; col < size.width; ++col) {
+        // Then only cast shadow can disagree (as without any horizon).
+        const bool lit_agrees =
+            highest_at[col] == 0.0F || highest_at[col] + margin_deg < every_lamp_above_deg;
+        if (lit_agrees && !any_cast[col])
+          continue;
+        // One lamp's correction can undo another's where their azimuths
+        // share a pair of maps (a dome's lamps stand off the standard
+        // azimuths): the corrections are repeated, each a projection onto
+        // one lamp's constraint, until none changes anything.
+        float highest = highest_at[col];
+        for (int pass = 0; pass < kAgreementPasses; ++pass) {
+          if (!agree_at_pixel(h, cast_row, valid_row, shadow_row, col, highest, lamps_mm,
+                              world_mm.ptr<cv::Vec2f>(row)[col], margin_deg, every_lamp_above_deg))
+            break;
+          highest = 0.0F;
+          for (size_t k = 0; k < kDirections; ++k)
+            highest = std::max(highest, h[k][col]);
+        }
+      }
+    }
+  });
 }
 
 }  // namespace horizon::pipeline

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/io/compass_pick.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 
 namespace horizon::pipeline {
@@ -68,24 +69,59 @@ const cv::Mat& lamp_image(const std::map<std::string, cv::Mat>& images, const st
   return it->second;
 }
 
+// The session's lamps, the eight compass ones first in the standard order N,
+// NE, ... NW, then every other (a dome's lights beyond eight) in session
+// order. Lamps named by the compass are taken by name; otherwise (an import
+// with --pick all names them L01, L02, ...) the eight nearest the compass
+// azimuths, as `horizon import --pick compass` chooses them.
 void collect_lamps(const Session& session, PipelineResult& result) {
   const auto& lamps = session.manifest.lamps;
+  std::vector<size_t> primary;
   for (const StandardDirection& direction : kStandardDirections) {
-    const std::string name(direction.name);
     const auto lamp = std::find_if(lamps.begin(), lamps.end(), [&](const SessionLamp& candidate) {
-      return candidate.name == name;
+      return candidate.name == direction.name;
     });
-    if (lamp == lamps.end()) {
-      // An import with --pick all names its lamps L01, L02, ...: the horizon
-      // stage needs one lamp per compass direction (docs/pipeline.md).
-      throw PipelineError("session.json has no lamp " + name +
-                          ": the pipeline needs the eight compass lamps N, NE, ... NW (" +
-                          std::to_string(lamps.size()) +
-                          " lamps here; import a dome capture with --pick compass)");
-    }
-    result.lamp_names.push_back(name);
-    result.lamp_positions_mm.push_back(lamp->position_mm);
+    if (lamp != lamps.end())
+      primary.push_back(static_cast<size_t>(lamp - lamps.begin()));
   }
+  if (primary.size() != kStandardDirections.size()) {
+    if (lamps.size() < kStandardDirections.size()) {
+      throw PipelineError("session.json has " + std::to_string(lamps.size()) +
+                          " lamps: the pipeline needs one near each of the eight compass "
+                          "directions N, NE, ... NW");
+    }
+    std::vector<cv::Vec3d> positions;
+    for (const SessionLamp& lamp : lamps)
+      positions.push_back(lamp.position_mm);
+    primary.clear();
+    for (const CompassPick& pick : pick_compass(positions))
+      primary.push_back(pick.light);
+  }
+  std::vector<bool> taken(lamps.size(), false);
+  for (size_t index : primary)
+    taken[index] = true;
+  for (size_t index = 0; index < lamps.size(); ++index) {
+    if (!taken[index])
+      primary.push_back(index);
+  }
+  for (size_t index : primary) {
+    result.lamp_names.push_back(lamps[index].name);
+    result.lamp_positions_mm.push_back(lamps[index].position_mm);
+  }
+}
+
+// Moves the lamps beyond the eight compass ones (collect_lamps' order) and
+// their corrected images to the result's extra lamps.
+void split_extra_lamps(PipelineResult& result) {
+  const auto eight = static_cast<std::ptrdiff_t>(kStandardDirections.size());
+  result.extra_lamp_names.assign(result.lamp_names.begin() + eight, result.lamp_names.end());
+  result.extra_lamp_positions_mm.assign(result.lamp_positions_mm.begin() + eight,
+                                        result.lamp_positions_mm.end());
+  result.extra_corrected.assign(std::make_move_iterator(result.corrected.begin() + eight),
+                                std::make_move_iterator(result.corrected.end()));
+  result.lamp_names.resize(kStandardDirections.size());
+  result.lamp_positions_mm.resize(kStandardDirections.size());
+  result.corrected.resize(kStandardDirections.size());
 }
 
 CorrectedImage correct_lamp(const Session& session, size_t k, const cv::Mat& dark,
@@ -214,11 +250,11 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     }
     if (session.manifest.white_reference == WhiteReference::None) {
       correct_without_white(session, dark, result, params);
-      return;
+    } else {
+      for (size_t k = 0; k < result.lamp_names.size(); ++k)
+        result.corrected.push_back(correct_lamp(session, k, dark, result, params));
     }
-    for (size_t k = 0; k < result.lamp_names.size(); ++k) {
-      result.corrected.push_back(correct_lamp(session, k, dark, result, params));
-    }
+    split_extra_lamps(result);
   });
   clock.run("normals", 0.5, [&] {
     result.normals = estimate_normals(result.corrected, result.lamp_positions_mm,
@@ -234,6 +270,11 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     world_mm = world_positions(result.geometry.px_to_mm, result.normals.normals.size());
     result.shadows = detect_shadows(result.corrected, result.normals, result.lamp_positions_mm,
                                     world_mm, params.shadows);
+    if (!result.extra_corrected.empty()) {
+      result.extra_shadows =
+          detect_shadows(result.extra_corrected, result.normals, result.extra_lamp_positions_mm,
+                         world_mm, params.shadows);
+    }
   });
   clock.run("ridges", 0.7, [&] {
     result.ridges.resize(result.shadows.size());
@@ -245,11 +286,35 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
   clock.run("horizon", 0.85, [&] {
     result.horizons = horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
                                    result.geometry.px_to_mm, world_mm, params.horizon);
+    // Every light's shadows constrain the horizons, not only the eight
+    // whose ridges the maps were walked from: the agreement again, with all.
+    // The eight go last: where observations conflict (a detection error),
+    // the repeated corrections end nearest the last ones, and the eight's
+    // are the ones the walk was built on.
+    if (!result.extra_shadows.empty() && params.horizon.agree_with_shadows) {
+      std::vector<LampShadows> all = result.extra_shadows;
+      all.insert(all.end(), result.shadows.begin(), result.shadows.end());
+      std::vector<cv::Vec3d> positions = result.extra_lamp_positions_mm;
+      positions.insert(positions.end(), result.lamp_positions_mm.begin(),
+                       result.lamp_positions_mm.end());
+      agree_with_shadows(result.horizons, all, positions, result.geometry.px_to_mm, world_mm,
+                         params.horizon.agreement_margin_deg);
+    }
   });
   if (progress)
     progress("done", 1.0);
   return result;
 }
+
+namespace {
+
+std::vector<std::string> all_lamp_names(const PipelineResult& result) {
+  std::vector<std::string> names = result.lamp_names;
+  names.insert(names.end(), result.extra_lamp_names.begin(), result.extra_lamp_names.end());
+  return names;
+}
+
+}  // namespace
 
 Maps to_maps(const PipelineResult& result, const Session& session, const PipelineParams& params,
              const std::string& session_sha256) {
@@ -269,7 +334,7 @@ Maps to_maps(const PipelineResult& result, const Session& session, const Pipelin
     // each lamp's field fitted.
     maps.extra["reference_correction"] = {{"source", "estimated_from_targets"},
                                           {"albedo", "relative"},
-                                          {"lamps", result.lamp_names},
+                                          {"lamps", all_lamp_names(result)},
                                           {"rms_log_residual", result.reference.rms_log_residual},
                                           {"blocks_kept", result.reference.blocks_kept}};
   }

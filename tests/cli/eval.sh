@@ -77,8 +77,10 @@ lights=$(grep -c '"compared_px"' "$work/report.json")
 [ "$lights" -eq 40 ] || fail "report has $lights lights, expected 40"
 
 echo "a dome capture of the coin, processed without its white references"
-run 0 eval --scene coin-on-foam --rig dome --no-white --seed 2 --size 320x240 --report "$work/coin.json"
+run 0 eval --scene coin-on-foam --rig dome --no-white --dome-lights 8 --seed 2 --size 320x240 \
+  --report "$work/coin.json"
 expect_line "scene coin-on-foam, noise realistic, seed 2, 320x240"
+expect_line "dome: 8 more lights beyond the eight, every one processed"
 expect_line "no white reference: each lamp's field was estimated from the targets"
 grep -qF '"white_reference": "none"' "$work/coin.json" || fail "the coin's report does not say it had no white"
 

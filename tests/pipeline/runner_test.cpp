@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,71 @@ TEST(Runner, MissingTargetNamesTheLamp) {
   Session session = testing::bump_session({40, 30});
   session.images.target.erase("W");
   expect_error(session, "no target image for lamp W");
+}
+
+// The bump session as an import with --pick all writes a dome's capture:
+// every lamp renamed (L01 ... in a shuffled order), and `extra` more lamps at
+// azimuths between the compass ones, in a horizon-session/2 manifest.
+Session dome_session(cv::Size size, int extra) {
+  Session session = testing::bump_session(size);
+  const cv::Matx33d h = testing::test_homography(size);
+  const testing::AnalyticScene scene = testing::bump_scene(size, h);
+  const testing::AnalyticScene white = testing::flat_white_scene(size);
+  const std::vector<std::string> shuffled{"L05", "L02", "L08", "L01", "L07", "L03", "L06", "L04"};
+  SessionManifest& manifest = session.manifest;
+  SessionImages renamed;
+  for (size_t k = 0; k < manifest.lamps.size(); ++k) {
+    SessionLamp& lamp = manifest.lamps[k];
+    renamed.target[shuffled[k]] = session.images.target.at(lamp.name);
+    renamed.white[shuffled[k]] = session.images.white.at(lamp.name);
+    lamp.name = shuffled[k];
+  }
+  for (int i = 0; i < extra; ++i) {
+    const double azimuth = (22.5 + 45.0 * i) * CV_PI / 180.0, elevation = 35.0 * CV_PI / 180.0;
+    const cv::Vec3d position =
+        600.0 * cv::Vec3d(std::sin(azimuth) * std::cos(elevation),
+                          std::cos(azimuth) * std::cos(elevation), std::sin(elevation));
+    const std::string name = "L" + std::to_string(9 + i);
+    manifest.lamps.push_back({name, position, nlohmann::json::object()});
+    renamed.target[name] = testing::render(scene, position, h);
+    renamed.white[name] = testing::render(white, position, h);
+  }
+  manifest.format = kSessionFormatV2;
+  renamed.dark = session.images.dark;
+  renamed.checkerboard = session.images.checkerboard;
+  session.images = renamed;
+  return session;
+}
+
+TEST(Runner, ADomesLampsArePickedByPositionAndEveryOneIsUsed) {
+  const cv::Size size(120, 90);
+  const PipelineResult result = run_pipeline(dome_session(size, 4));
+  // The eight nearest the compass, in the order N, NE, ... NW, whatever their names.
+  const std::vector<std::string> compass{"L05", "L02", "L08", "L01", "L07", "L03", "L06", "L04"};
+  EXPECT_EQ(result.lamp_names, compass);
+  EXPECT_EQ(result.extra_lamp_names, (std::vector<std::string>{"L9", "L10", "L11", "L12"}));
+  EXPECT_EQ(result.corrected.size(), 8u);
+  ASSERT_EQ(result.extra_shadows.size(), 4u);
+  EXPECT_EQ(result.extra_corrected.size(), 4u);
+  ASSERT_EQ(result.horizons.size(), 8u);
+  // The normals are the eight's, as exact as in the compass session.
+  const auto scene = testing::bump_scene(size, testing::test_homography(size));
+  EXPECT_LT(max_angle_error(result.normals, scene), 0.2);
+  // The bump casts no shadow here: the extra lamps see none either, and the
+  // agreement with them leaves every horizon below the lamps.
+  for (const LampShadows& extra : result.extra_shadows)
+    EXPECT_EQ(cv::countNonZero(extra.cast), 0);
+  for (const HorizonMap& map : result.horizons) {
+    double highest = 0.0;
+    cv::minMaxLoc(map.elevation_deg, nullptr, &highest);
+    EXPECT_LT(highest, 35.0);
+  }
+}
+
+TEST(Runner, FewerThanEightLampsWithoutCompassNamesAreRefused) {
+  Session session = dome_session({40, 30}, 0);
+  session.manifest.lamps.pop_back();
+  expect_error(session, "session.json has 7 lamps: the pipeline needs one near each of the eight");
 }
 
 }  // namespace

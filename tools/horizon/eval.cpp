@@ -23,6 +23,7 @@ struct EvalOptions {
   fs::path report;
   bool force = false;
   bool no_white = false;
+  int dome_lights = 0;
 };
 
 int run_eval(EvalOptions options) {
@@ -45,6 +46,10 @@ int run_eval(EvalOptions options) {
   const double synth_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  if (options.dome_lights > 0) {
+    synth_bar.update("dome lights", 1.0);
+    tools::add_dome_lights(capture, options.dome_lights);
+  }
   if (options.no_white) {
     // As an imported dome capture without a card: the pipeline estimates
     // each lamp's field from the targets (docs/pipeline.md).
@@ -65,6 +70,15 @@ int run_eval(EvalOptions options) {
 
   std::cout << tools::format_table(evaluation) << std::flush;
   nlohmann::json report = tools::to_json(evaluation);
+  if (options.dome_lights > 0) {
+    synth_bar.update("dome lights", 1.0);
+    tools::add_dome_lights(capture, options.dome_lights);
+  }
+  if (options.dome_lights > 0) {
+    std::cout << "dome: " << options.dome_lights
+              << " more lights beyond the eight, every one processed\n";
+    report["dome_lights"] = options.dome_lights;
+  }
   if (options.no_white) {
     std::cout << "no white reference: each lamp's field was estimated from the targets\n";
     report["white_reference"] = "none";
@@ -86,6 +100,11 @@ void add_eval_command(CLI::App& app, Action& run) {
   command->add_option("--report", options->report, "JSON report to write (must not exist)")
       ->required();
   command->add_flag("--force", options->force, "replace --report if it exists");
+  command
+      ->add_option("--dome-lights", options->dome_lights,
+                   "capture this many more lights, as a dome does, and process every one, "
+                   "the lamps renamed L01, L02, ... as an import with --pick all names them")
+      ->check(CLI::Range(0, 24));
   command->add_flag("--no-white", options->no_white,
                     "process the capture without its white references, as an import without "
                     "one (each lamp's field estimated from the targets)");

@@ -1,11 +1,15 @@
 #include "horizon/tools/synthetic_session.hpp"
 
 #include <ctime>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 
 #include "horizon/pipeline/io/sha256.hpp"
 #include "horizon/rig/session_camera.hpp"
 #include "horizon/sim/bench.hpp"
+#include "horizon/sim/sensor.hpp"
+#include "horizon/tools/evaluation.hpp"
 
 namespace horizon::tools {
 namespace {
@@ -77,6 +81,80 @@ SyntheticCapture synthesize(const drivers::SimRig& rig, const config::CameraConf
   capture.renderer = bench.renderer(sim::Target::Scene);
   capture.truth = sim::ground_truth(*capture.renderer);
   return capture;
+}
+
+namespace {
+
+constexpr double kDomeLightDistanceMm = 400.0;
+
+// The extra lights of add_dome_lights, in order.
+std::vector<sim::SimLamp> dome_lights(int count) {
+  struct Ring {
+    double first_azimuth_deg;
+    double elevation_deg;
+  };
+  constexpr Ring kRings[] = {{22.5, 25.0}, {22.5, 50.0}, {11.25, 38.0}};
+  std::vector<sim::SimLamp> lights;
+  for (const Ring& ring : kRings) {
+    for (int k = 0; k < 8 && static_cast<int>(lights.size()) < count; ++k) {
+      lights.push_back(far_lamp("", ring.first_azimuth_deg + 45.0 * k, ring.elevation_deg,
+                                kDomeLightDistanceMm));
+    }
+  }
+  return lights;
+}
+
+std::string dome_name(size_t index) {
+  const std::string number = std::to_string(index + 1);
+  return "L" + std::string(number.size() < 2 ? 1 : 0, '0') + number;
+}
+
+}  // namespace
+
+void add_dome_lights(SyntheticCapture& capture, int count) {
+  if (count < 1 || count > 24)
+    throw std::invalid_argument("add_dome_lights: from 1 to 24 more lights");
+  pipeline::SessionManifest& manifest = capture.session.manifest;
+  pipeline::SessionImages& images = capture.session.images;
+  // The rig's eight, renamed.
+  std::vector<pipeline::SessionLamp> lamps;
+  std::map<std::string, cv::Mat> white, target;
+  for (const pipeline::SessionLamp& lamp : manifest.lamps) {
+    pipeline::SessionLamp renamed = lamp;
+    renamed.name = dome_name(lamps.size());
+    if (images.white.count(lamp.name) != 0)
+      white[renamed.name] = images.white.at(lamp.name);
+    target[renamed.name] = images.target.at(lamp.name);
+    lamps.push_back(renamed);
+  }
+  // The others, rendered on the same scene and a white card, exposed alike.
+  sim::SimBench bench(capture.rig.bench);
+  const std::shared_ptr<const sim::Renderer> card = bench.renderer(sim::Target::WhiteReference);
+  const std::vector<sim::SimLamp> lights = dome_lights(count);
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const std::string name = dome_name(lamps.size());
+    const std::uint64_t stream = 1000 + 2 * i;
+    target[name] = sim::expose(capture.renderer->render(lights[i]), capture.rig.exposure,
+                               capture.rig.camera.sensor, capture.rig.camera.seed, stream)
+                       .image;
+    white[name] = sim::expose(card->render(lights[i]), capture.rig.exposure,
+                              capture.rig.camera.sensor, capture.rig.camera.seed, stream + 1)
+                      .image;
+    lamps.push_back({name, lights[i].position_mm, nlohmann::json::object()});
+  }
+  manifest.format = pipeline::kSessionFormatV2;
+  manifest.lamps = lamps;
+  manifest.white.clear();
+  manifest.target.clear();
+  for (const pipeline::SessionLamp& lamp : lamps) {
+    manifest.target[lamp.name] = {"target/" + lamp.name + ".png", ""};
+    if (manifest.white_reference == pipeline::WhiteReference::Images)
+      manifest.white[lamp.name] = {"white/" + lamp.name + ".png", ""};
+  }
+  images.target = std::move(target);
+  images.white = manifest.white_reference == pipeline::WhiteReference::Images
+                     ? std::move(white)
+                     : std::map<std::string, cv::Mat>{};
 }
 
 SyntheticCapture synthesize(const config::RigConfig& rig, const drivers::SimRigOverrides& overrides,

@@ -54,4 +54,14 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
                                      const cv::Matx33d& px_to_mm, const cv::Mat& world_mm,
                                      const HorizonParams& params = {});
 
+// The agreement step of horizon_maps (docs/pipeline.md) on its own, for any
+// number of lamps at any positions: `shadows[k]` was seen under the lamp at
+// `lamps_mm[k]`. Each lamp's observation corrects the two maps around its
+// azimuth by the least change, repeated until none changes anything. The
+// runner gives it a dome's lights beyond the eight (docs/pipeline.md,
+// "More lights than eight"). Throws std::invalid_argument on mismatched input.
+void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
+                        const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                        const cv::Mat& world_mm, double margin_deg);
+
 }  // namespace horizon::pipeline

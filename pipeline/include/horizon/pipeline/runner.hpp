@@ -54,13 +54,20 @@ struct ReferenceSource {
 struct PipelineResult {
   PlaneGeometry geometry;
   ReferenceSource reference;
-  std::vector<std::string> lamp_names;       // standard order N, NE, ... NW
+  std::vector<std::string> lamp_names;       // the eight nearest N, NE, ... NW, in that order
   std::vector<cv::Vec3d> lamp_positions_mm;  // same order
   std::vector<CorrectedImage> corrected;     // same order
   NormalMaps normals;
   std::vector<LampShadows> shadows;  // same order as the lamps
   std::vector<LampRidges> ridges;    // same order
   std::vector<HorizonMap> horizons;  // standard order N, NE, ... NW
+  // A dome's lights beyond the eight (an import with --pick all): corrected
+  // and their shadows detected with the eight's normals, and used by the
+  // horizon stage's agreement; the maps' ridges come from the eight.
+  std::vector<std::string> extra_lamp_names;
+  std::vector<cv::Vec3d> extra_lamp_positions_mm;
+  std::vector<CorrectedImage> extra_corrected;
+  std::vector<LampShadows> extra_shadows;
   std::vector<StageTiming> timings;
 };
 

@@ -37,6 +37,15 @@ SyntheticCapture synthesize(const config::RigConfig& rig,
 SyntheticCapture synthesize(const drivers::SimRig& rig, const config::CameraConfig& camera,
                             const sim::SessionProgress& progress = {});
 
+// A dome's capture (an import with --pick all): `count` more lights, in rings
+// of eight at the azimuths between the compass ones (22.5, 67.5, ...) at 25
+// and 50 degrees, then at the compass azimuths turned by 11.25 degrees at 38
+// degrees, 400 mm from the centre, each image exposed as the rig's are; and
+// every lamp, the rig's eight included, renamed L01, L02, ... as an import
+// names them, in a horizon-session/2 manifest. The ground truth keeps the
+// rig's eight. Throws std::invalid_argument for a count outside 1..24.
+void add_dome_lights(SyntheticCapture& capture, int count);
+
 // The session.json contents for a synthetic session of this rig.
 pipeline::SessionManifest synthetic_manifest(const drivers::SimRig& rig,
                                              const config::CameraConfig& camera);

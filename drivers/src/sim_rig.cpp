@@ -68,6 +68,21 @@ double fov_for(const sim::Scene& scene, const config::SimCamera& block) {
   return 2.0 * std::atan(0.5 * *scene.view_width_mm / block.camera_height_mm) * 180.0 / CV_PI;
 }
 
+// ...unless the scene is made for a narrower view than the board fits (a
+// coin under a macro lens): a lab calibrates such a view with a board printed
+// to fit it, so the board is scaled to two thirds of the view's width, as
+// the standard board (300 mm) is of the standard view (437 mm).
+void fit_board_to_view(sim::BenchParams& bench) {
+  constexpr double kBoardShareOfView = 300.0 / 437.0;
+  if (!bench.scene.view_width_mm)
+    return;
+  sim::CheckerboardTarget& board = bench.checkerboard;
+  const double board_mm = (board.inner_cols + 1) * board.square_mm;
+  const double fits_mm = kBoardShareOfView * *bench.scene.view_width_mm;
+  if (board_mm > fits_mm)
+    board.square_mm *= fits_mm / board_mm;
+}
+
 }  // namespace
 
 sim::SimRelayParams sim_relay_params(const config::RigConfig& rig) {
@@ -102,10 +117,11 @@ SimRig sim_rig_from_config(const config::RigConfig& rig, const SimRigOverrides& 
       lamps_of(rig, *block), realistic ? block->lamp_imbalance : 0.0, kSimImbalanceSeed);
   out.bench.render.optics.stray_light = realistic ? block->stray_light : 0.0;
   out.bench.render.optics.interreflection = realistic ? 1.0 : 0.0;
-  // The board on the sim bench is the one the config says is printed.
+  // The board on the sim bench is the one the config says is printed...
   out.bench.checkerboard.inner_cols = rig.capture.checkerboard.inner_cols;
   out.bench.checkerboard.inner_rows = rig.capture.checkerboard.inner_rows;
   out.bench.checkerboard.square_mm = rig.capture.checkerboard.square_mm;
+  fit_board_to_view(out.bench);
   out.camera.sensor = sensor_of(rig.camera, *block, realistic);
   out.camera.seed = overrides.seed.value_or(block->seed);
   out.camera.latency = std::chrono::milliseconds(static_cast<long long>(block->latency_ms));

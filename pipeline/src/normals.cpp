@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -192,9 +193,12 @@ NormalMaps estimate_normals(const std::vector<CorrectedImage>& images,
   check_inputs(images, lamps_mm);
   const cv::Size size = images.front().value.size();
   NormalMaps out = allocate(size);
-  const detail::FitLimits limits{
-      static_cast<float>(params.shadow_fraction), static_cast<float>(params.shadow_ratio),
-      static_cast<float>(params.min_cosine), static_cast<float>(params.highlight_ratio)};
+  const float highlight_ratio = params.drop_highlights ? static_cast<float>(params.highlight_ratio)
+                                                       : std::numeric_limits<float>::infinity();
+  const detail::FitLimits limits{static_cast<float>(params.shadow_fraction),
+                                 static_cast<float>(params.shadow_ratio),
+                                 static_cast<float>(params.min_cosine), highlight_ratio,
+                                 static_cast<float>(params.min_glint_excess)};
   const detail::BatchKernels& kernels = detail::batch_kernels();
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     // Value-initialised: the lamps beyond the session's count stay zero.

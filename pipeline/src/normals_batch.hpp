@@ -45,7 +45,8 @@ struct FitLimits {
   float shadow_fraction;  // NormalParams, as floats
   float shadow_ratio;
   float min_cosine;
-  float highlight_ratio;
+  float highlight_ratio;  // +inf: highlights are not dropped
+  float min_glint_excess;
 };
 
 struct LampPosition {
@@ -64,9 +65,9 @@ struct BatchKernels {
   // equations and their inverse by cofactors.
   void (*fit_used_lamps)(PixelBatch& batch);
   // The used lamp that most contradicts the fit: the first seen at a grazing
-  // angle, else, of those below shadow_ratio or above highlight_ratio of
-  // their leave-one-out prediction (from the fit's leverage), the farthest
-  // from it as a factor either way.
+  // angle, else, relative to its leave-one-out prediction (from the fit's
+  // leverage), the darkest below shadow_ratio, unless a glint (above
+  // highlight_ratio by min_glint_excess) is farther off in units of light.
   void (*find_worst_lamps)(PixelBatch& batch, const FitLimits& limits);
   // The outputs of each pixel's fit (g, used) into nx ... residual.
   void (*finish_fits)(PixelBatch& batch);

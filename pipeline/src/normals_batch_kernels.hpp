@@ -110,16 +110,18 @@ void fit_used_lamps(PixelBatch& b) {
   }
 }
 
-// A lamp seen at a grazing angle wins (the first such); otherwise, of the
-// lamps whose ratio of observed to leave-one-out prediction is below the
-// shadow limit (a shadow) or above the highlight limit (a specular glint),
-// the one farthest from that prediction in units of light, the one whose
-// removal leaves the others most consistent. A shadowed lamp cannot hide by
-// pulling the fit toward itself; a glint pulls the fit toward its lamp, so
-// that a low lamp opposite (a small value, sensitive to the normal) looks
-// dark by a large factor but a small amount of light, and goes first; lamps
-// in shadow, missing most of their light, go before the lit ones they make
-// look bright. A lamp no other lamp constrains (leverage near 1) is never chosen.
+// A lamp seen at a grazing angle wins (the first such). Otherwise, relative
+// to each lamp's leave-one-out prediction (a shadowed lamp cannot hide by
+// pulling the fit toward itself): the darkest below shadow_ratio (a shadow),
+// unless a glint, above highlight_ratio and by more than min_glint_excess
+// of the albedo, is farther off than it in units of light. A glint pulls the
+// fit toward its lamp, so that a low lamp opposite (a small value, very
+// sensitive to the normal) looks dark by a large factor but by little light:
+// the glint goes first. A shadow, missing most of its lamp's light, stays
+// ahead of the lit lamps it makes look a little bright. The excess keeps a
+// lamp near grazing, whose small prediction makes noise into large ratios,
+// from being taken for a glint. A lamp no other lamp constrains (leverage
+// near 1) is never chosen.
 void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
   const int n = b.size;
   for (int i = 0; i < n; ++i) {
@@ -127,10 +129,15 @@ void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
     const float gx = b.gx[i], gy = b.gy[i], gz = b.gz[i];
     const float m_xx = b.inverse[0][i], m_xy = b.inverse[1][i], m_xz = b.inverse[2][i];
     const float m_yy = b.inverse[3][i], m_yz = b.inverse[4][i], m_zz = b.inverse[5][i];
-    const float grazing = limits.min_cosine * norm_of(gx, gy, gz);
+    const float albedo = norm_of(gx, gy, gz);
+    const float grazing = limits.min_cosine * albedo;
+    const float min_excess = limits.min_glint_excess * albedo;
     std::int32_t first_grazing = -1;
-    std::int32_t farthest = -1;
-    float farthest_departure = -1.0f;
+    std::int32_t darkest = -1;
+    float darkest_ratio = limits.shadow_ratio;
+    float darkest_deficit = 0.0f;
+    std::int32_t glint = -1;
+    float glint_excess = 0.0f;
 #pragma GCC unroll 8
     for (int k = 0; k < kMaxLamps; ++k) {
       const float x = b.lx[k][i], y = b.ly[k][i], z = b.lz[k][i], v = b.value[k][i];
@@ -143,17 +150,22 @@ void find_worst_lamps(PixelBatch& b, const FitLimits& limits) {
                              2.0f * (m_xy * x * y + m_xz * x * z + m_yz * y * z);
       const float by_others = v - (v - predicted) / (1.0f - leverage);
       const float ratio = v / by_others;
-      const std::int32_t dark = ratio < limits.shadow_ratio;
-      const std::int32_t bright = ratio > limits.highlight_ratio;
-      // How far off the prediction, in units of light: what leaving the lamp
-      // out takes off the fit's squared error is this squared times (1 - leverage).
-      const float departure = __builtin_fabsf(v - by_others);
-      const bool farther = (in_fit & !(leverage > 0.99f) & (by_others > 0.0f) & (dark | bright) &
-                            (departure > farthest_departure)) != 0;
-      farthest_departure = farther ? departure : farthest_departure;
-      farthest = farther ? k : farthest;
+      const float excess = v - by_others;
+      const std::int32_t constrained = in_fit & !(leverage > 0.99f) & (by_others > 0.0f);
+      const bool darker = (constrained & (ratio < darkest_ratio)) != 0;
+      darkest_ratio = darker ? ratio : darkest_ratio;
+      darkest_deficit = darker ? -excess : darkest_deficit;
+      darkest = darker ? k : darkest;
+      const bool brighter = (constrained & (ratio > limits.highlight_ratio) &
+                             (excess > min_excess) & (excess > glint_excess)) != 0;
+      glint_excess = brighter ? excess : glint_excess;
+      glint = brighter ? k : glint;
     }
-    b.worst[i] = first_grazing >= 0 ? first_grazing : farthest;
+    // The glint when it is farther off in units of light than the darkest
+    // lamp, else the darkest (by ratio, as without glints), else the glint.
+    const bool glint_first = glint >= 0 && (darkest < 0 || glint_excess > darkest_deficit);
+    const std::int32_t departure = glint_first ? glint : darkest;
+    b.worst[i] = first_grazing >= 0 ? first_grazing : departure;
   }
 }
 

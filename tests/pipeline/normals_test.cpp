@@ -123,7 +123,9 @@ TEST(PhotometricStereo, SpecularHighlightsAreDroppedLikeShadows) {
   c.corrected[3].value(glint) *= 4.0;
   c.corrected[6].value(weak_glint) *= 1.8;
   c.corrected[0].value(shadow) *= 0.05;
-  const NormalMaps maps = estimate_normals(c.corrected, c.lamps, c.h);
+  NormalParams params;
+  params.drop_highlights = true;
+  const NormalMaps maps = estimate_normals(c.corrected, c.lamps, c.h, params);
   EXPECT_LT(max_angle_error(maps, c.scene), 0.05);
   EXPECT_EQ(maps.lamp_bits.at<uchar>(45, 65) & (1 << 3), 0);   // SE's glint
   EXPECT_EQ(maps.lamp_bits.at<uchar>(110, 10) & (1 << 6), 0);  // W's glint
@@ -136,7 +138,9 @@ TEST(PhotometricStereo, ABrighterLampWithinTheLimitIsKept) {
   // 30 % above Lambert's law (interreflection in a hollow, a slight sheen):
   // inside highlight_ratio, so still evidence of n . l.
   c.corrected[5].value *= 1.3;
-  const NormalMaps maps = estimate_normals(c.corrected, c.lamps, c.h);
+  NormalParams params;
+  params.drop_highlights = true;
+  const NormalMaps maps = estimate_normals(c.corrected, c.lamps, c.h, params);
   EXPECT_EQ(cv::countNonZero(maps.lamps_used != 8), 0);
 }
 
@@ -170,6 +174,27 @@ std::vector<cv::Vec3d> as_directional(const std::vector<cv::Vec3d>& lamps) {
 
 double error_at(const NormalMaps& maps, const AnalyticScene& scene, int row, int col) {
   return angle_deg(maps.normals.at<cv::Vec3f>(row, col), scene.normals.at<cv::Vec3f>(row, col));
+}
+
+TEST(PhotometricStereo, HighlightsAreKeptUnlessAsked) {
+  Captured c = capture({40, 30});
+  c.corrected[3].value *= 4.0;  // a glint everywhere under SE
+  // The default: every value is Lambert's law's, so the glint stays in the
+  // fit and bends the normals (the lamps opposite look dark and go instead).
+  const NormalMaps kept = estimate_normals(c.corrected, c.lamps, c.h);
+  int bent = 0;
+  for (int row = 0; row < c.scene.albedo.rows; ++row) {
+    for (int col = 0; col < c.scene.albedo.cols; ++col) {
+      const bool valid = kept.valid.at<uchar>(row, col) != 0;
+      bent += !valid || error_at(kept, c.scene, row, col) > 1.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(bent, static_cast<int>(c.scene.albedo.total() / 2));
+  NormalParams params;
+  params.drop_highlights = true;
+  const NormalMaps dropped = estimate_normals(c.corrected, c.lamps, c.h, params);
+  EXPECT_EQ(cv::countNonZero(dropped.lamp_bits & (1 << 3)), 0);
+  EXPECT_LT(max_angle_error(dropped, c.scene), 0.05);
 }
 
 TEST(PhotometricStereo, PerPixelLampDirectionsBeatOneDirectionPerImage) {
@@ -220,7 +245,7 @@ std::unique_ptr<detail::PixelBatch> fitted_batch(const detail::BatchKernels& ker
         b.usable[i] |= 1u << k;
     }
   }
-  const detail::FitLimits limits{0.1f, 0.7f, 0.05f, 1.0f / 0.7f};
+  const detail::FitLimits limits{0.1f, 0.7f, 0.05f, 1.0f / 0.7f, 0.2f};
   kernels.select_initial_lamps(b, limits);
   kernels.fit_used_lamps(b);
   kernels.find_worst_lamps(b, limits);

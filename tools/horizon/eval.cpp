@@ -24,6 +24,7 @@ struct EvalOptions {
   bool force = false;
   bool no_white = false;
   int dome_lights = 0;
+  bool drop_highlights = false;
 };
 
 int run_eval(EvalOptions options) {
@@ -60,6 +61,7 @@ int run_eval(EvalOptions options) {
     capture.session.images.white.clear();
   }
   tools::EvaluationOptions evaluation_options;
+  evaluation_options.params.normals.drop_highlights = options.drop_highlights;
   evaluation_options.noise = options.rig.noise;
   ProgressBar bar("eval: " + rig.bench.scene.name);
   tools::Evaluation evaluation = tools::evaluate(
@@ -105,6 +107,9 @@ void add_eval_command(CLI::App& app, Action& run) {
                    "capture this many more lights, as a dome does, and process every one, "
                    "the lamps renamed L01, L02, ... as an import with --pick all names them")
       ->check(CLI::Range(0, 24));
+  command->add_flag(
+      "--drop-highlights", options->drop_highlights,
+      "leave specular highlights out of the normals' fit (docs/pipeline.md, stage 3)");
   command->add_flag("--no-white", options->no_white,
                     "process the capture without its white references, as an import without "
                     "one (each lamp's field estimated from the targets)");

@@ -33,6 +33,7 @@ struct ProcessOptions {
   fs::path session;
   fs::path out;
   bool force = false;
+  bool drop_highlights = false;
   bool debug = false;
 };
 
@@ -91,7 +92,8 @@ int run_process(const ProcessOptions& options) {
               << error.what() << "\n";
     return kExitFailure;
   }
-  const pipeline::PipelineParams params;
+  pipeline::PipelineParams params;
+  params.normals.drop_highlights = options.drop_highlights;
   ProgressBar bar("processing " + session.manifest.id);
   pipeline::PipelineResult result;
   try {
@@ -134,6 +136,9 @@ void add_process_command(CLI::App& app, Action& run) {
       ->required();
   command->add_flag("--force", options->force,
                     "replace --out if it exists, once the new maps are complete");
+  command->add_flag("--drop-highlights", options->drop_highlights,
+                    "leave specular highlights out of the normals' fit (polished metal, glossy "
+                    "prints; docs/pipeline.md, stage 3)");
   command->add_flag("--debug", options->debug,
                     "also write debug/: per lamp the shadow threshold, masks, cast/attached "
                     "labels and ridges");

@@ -22,12 +22,21 @@ struct NormalParams {
   // A lamp the fit sees at a grazing angle (n . l below this) is dropped: the
   // Lambertian cosine is clamped at zero there and no longer linear in n.
   double min_cosine = 0.05;
-  // A lamp observed above this multiple of what the other lamps predict is a
-  // specular highlight (polished metal, a glossy print, a wet glaze): its
-  // value says nothing of n . l, so it is dropped like a shadowed one. The
-  // reciprocal of shadow_ratio: a lit lamp's value is as far from its
-  // prediction either way before it is called a departure from Lambert's law.
+  // Specular highlights (polished metal, a glossy print, a wet glaze): a
+  // lamp observed above highlight_ratio of what the other lamps predict, and
+  // by more than min_glint_excess of the albedo, says nothing of n . l and is
+  // dropped like a shadowed one, before the darkest lamp when it is farther
+  // off in units of light (docs/pipeline.md, stage 3). Off by default: on
+  // the matte presets interreflection beside objects gives lit lamps such
+  // excesses too, and dropping them costs small-objects 0.05 of cast-shadow
+  // IoU (quality.md); on a polished coin it is worth 0.24 (0.49 to 0.73).
+  bool drop_highlights = false;
+  // The reciprocal of shadow_ratio: a lamp departs from Lambert's law at the
+  // same distance from its prediction either way.
   double highlight_ratio = 1.0 / 0.7;
+  // Where the prediction is small (a lamp near grazing) noise alone makes
+  // large ratios: a glint is also this much light above it.
+  double min_glint_excess = 0.2;
 };
 
 struct NormalMaps {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "horizon/pipeline/io/luminance.hpp"
+
 namespace horizon::pipeline {
 namespace {
 
@@ -33,16 +35,10 @@ void apply_lut(const cv::Mat& stored, const std::vector<float>& lut, int clipped
 
 }  // namespace
 
+// The curves are the import's (io/luminance.hpp), so an imported image and
+// a captured one are undone alike.
 double response_to_linear(double stored, const CameraResponse& response) {
-  switch (response.kind) {
-    case Response::Linear:
-      return stored;
-    case Response::Srgb:
-      return stored <= 0.04045 ? stored / 12.92 : std::pow((stored + 0.055) / 1.055, 2.4);
-    case Response::Gamma:
-      return std::pow(stored, response.gamma);
-  }
-  return stored;
+  return to_linear(stored, response);
 }
 
 // The stored values are integers, so the response is evaluated once per code

@@ -113,6 +113,21 @@ std::string length_cell(const std::optional<ShadowScores>& scores) {
 constexpr std::size_t kLabelWidth = 40;
 constexpr std::size_t kCellWidth = 16;
 
+// One table: a row per group of lights, a column per map set.
+void append_table(std::ostream& out, const char* title, const Evaluation& evaluation,
+                  std::string (*cell_of)(const std::optional<ShadowScores>&)) {
+  out << padded(title, kLabelWidth);
+  for (const MapSetInfo& set : evaluation.map_sets)
+    out << padded(set.label, kCellWidth);
+  out << "\n";
+  for (const GroupResult& group : evaluation.groups) {
+    out << padded(group.group.label, kLabelWidth);
+    for (const std::optional<ShadowScores>& mean : group.means)
+      out << padded(cell_of(mean), kCellWidth);
+    out << "\n";
+  }
+}
+
 void runtime_line(std::ostream& out, const char* title,
                   const std::vector<pipeline::StageTiming>& timings) {
   out << title;
@@ -201,30 +216,8 @@ std::string format_table(const Evaluation& evaluation) {
   std::ostringstream out;
   out << "scene " << evaluation.scene << ", noise " << evaluation.noise << ", seed "
       << evaluation.seed << ", " << evaluation.size.width << "x" << evaluation.size.height << "\n";
-  out << padded("cast-shadow IoU / missed / false", kLabelWidth);
-  for (const MapSetInfo& set : evaluation.map_sets) {
-    out << padded(set.label, kCellWidth);
-  }
-  out << "\n";
-  for (const GroupResult& group : evaluation.groups) {
-    out << padded(group.group.label, kLabelWidth);
-    for (const std::optional<ShadowScores>& mean : group.means) {
-      out << padded(cell(mean), kCellWidth);
-    }
-    out << "\n";
-  }
-  out << padded("shadow length error % (runs)", kLabelWidth);
-  for (const MapSetInfo& set : evaluation.map_sets) {
-    out << padded(set.label, kCellWidth);
-  }
-  out << "\n";
-  for (const GroupResult& group : evaluation.groups) {
-    out << padded(group.group.label, kLabelWidth);
-    for (const std::optional<ShadowScores>& mean : group.means) {
-      out << padded(length_cell(mean), kCellWidth);
-    }
-    out << "\n";
-  }
+  append_table(out, "cast-shadow IoU / missed / false", evaluation, cell);
+  append_table(out, "shadow length error % (runs)", evaluation, length_cell);
   for (const MapSetInfo& set : evaluation.map_sets) {
     if (!set.available) {
       out << "n/a: " << set.label << " (" << set.description << ") has no horizon maps\n";

@@ -17,18 +17,22 @@ constexpr double kUnitDistanceMm = 700.0;
 constexpr float kMissing = std::numeric_limits<float>::quiet_NaN();
 
 // Per pixel of a row: r^2 / l_z, what turns a level Lambertian pixel's value
-// t = albedo * F * l_z / r^2 into albedo * F (F the lamp's field).
-void row_flat_factors(const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm, int row, int cols,
-                      std::vector<float>& factor) {
-  std::vector<float> x(static_cast<size_t>(cols)), y(x.size());
-  detail::row_world_positions(px_to_mm, row, 0, cols, x.data(), y.data());
-  const double unit2 = kUnitDistanceMm * kUnitDistanceMm;
-  for (int col = 0; col < cols; ++col) {
-    const double dx = lamp_mm[0] - x[col], dy = lamp_mm[1] - y[col], dz = lamp_mm[2];
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    factor[col] = static_cast<float>(r2 / unit2 / (dz / std::sqrt(r2)));
+// t = albedo * F * l_z / r^2 into albedo * F (F the lamp's field). The
+// buffers are a caller's, reused from row to row.
+struct RowFlatFactors {
+  explicit RowFlatFactors(int cols) : x(static_cast<size_t>(cols)), y(x.size()), factor(x.size()) {}
+  void compute(const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm, int row) {
+    const int cols = static_cast<int>(x.size());
+    detail::row_world_positions(px_to_mm, row, 0, cols, x.data(), y.data());
+    const double unit2 = kUnitDistanceMm * kUnitDistanceMm;
+    for (int col = 0; col < cols; ++col) {
+      const double dx = lamp_mm[0] - x[col], dy = lamp_mm[1] - y[col], dz = lamp_mm[2];
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      factor[col] = static_cast<float>(r2 / unit2 / (dz / std::sqrt(r2)));
+    }
   }
-}
+  std::vector<float> x, y, factor;
+};
 
 struct BlockGrid {
   int size = 1;  // pixels per block side
@@ -68,9 +72,10 @@ std::vector<float> block_medians(const cv::Mat& target, const cv::Mat& clipped,
                                  const cv::Vec3d& lamp_mm, const cv::Matx33d& px_to_mm,
                                  const BlockGrid& grid) {
   std::vector<std::vector<float>> values(static_cast<size_t>(grid.count()));
-  std::vector<float> factor(static_cast<size_t>(target.cols));
+  RowFlatFactors flat(target.cols);
+  const std::vector<float>& factor = flat.factor;
   for (int row = 0; row < target.rows; ++row) {
-    row_flat_factors(lamp_mm, px_to_mm, row, target.cols, factor);
+    flat.compute(lamp_mm, px_to_mm, row);
     const float* t = target.ptr<float>(row);
     const uchar* c = clipped.ptr<uchar>(row);
     std::vector<float>* line = &values[static_cast<size_t>((row / grid.size) * grid.cols)];
@@ -208,13 +213,26 @@ cv::Mat white_image(const LogFit& fit, double log_scale, int degree, const cv::V
                     const cv::Matx33d& px_to_mm, const BlockGrid& grid) {
   cv::Mat white(grid.image, CV_32FC1);
   cv::parallel_for_(cv::Range(0, grid.image.height), [&](const cv::Range& rows) {
-    std::vector<float> factor(static_cast<size_t>(grid.image.width));
+    RowFlatFactors flat(grid.image.width);
+    std::vector<double> in_x(static_cast<size_t>(degree) + 1);
     for (int row = rows.start; row < rows.end; ++row) {
-      row_flat_factors(lamp_mm, px_to_mm, row, grid.image.width, factor);
+      flat.compute(lamp_mm, px_to_mm, row);
+      // Along a row y is fixed: the polynomial is one in x, evaluated by
+      // Horner's rule per pixel (monomials' order: x^i y^j, j inner).
+      const double y = grid.normalised(0.0, row).y;
+      for (int i = 0, n = 0; i <= degree; ++i) {
+        double sum = 0.0, y_power = 1.0;
+        for (int j = 0; j + i <= degree; ++j, ++n, y_power *= y)
+          sum += fit.coefficients[static_cast<size_t>(n)] * y_power;
+        in_x[static_cast<size_t>(i)] = sum;
+      }
       float* w = white.ptr<float>(row);
       for (int col = 0; col < grid.image.width; ++col) {
-        const double log_f = evaluate(fit.coefficients, degree, grid.normalised(col, row));
-        w[col] = static_cast<float>(std::exp(log_f - log_scale) / factor[col]);
+        const double x = grid.normalised(col, row).x;
+        double log_f = 0.0;
+        for (int i = degree; i >= 0; --i)
+          log_f = log_f * x + in_x[static_cast<size_t>(i)];
+        w[col] = static_cast<float>(std::exp(log_f - log_scale) / flat.factor[col]);
       }
     }
   });

@@ -6,6 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
+#include "horizon/daemon/store/durable_writer.hpp"
 #include "horizon/daemon/store/session_store.hpp"
 #include "horizon/daemon/store/store_error.hpp"
 #include "horizon/pipeline/io/sha256.hpp"
@@ -74,6 +78,36 @@ TEST_F(StoreDiskFull, AnImageThatCannotBeWrittenIsDiskFullNamingItsFileAndSize) 
   EXPECT_THAT(temporaries(), IsEmpty());
   EXPECT_EQ(store_->session(id_).state, kCapturing);
   EXPECT_THAT(store_->session(id_).missing.target, Not(::testing::Contains("N")));
+}
+
+// A statvfs that takes its time (a network file system), between the refusal
+// and the StoreError.
+class SlowFreeSpace final : public FreeSpaceProbe {
+ public:
+  std::uintmax_t available_bytes(const std::filesystem::path&) const override {
+    std::this_thread::sleep_for(kDelay);
+    return 0;
+  }
+  static constexpr std::chrono::milliseconds kDelay{400};
+};
+
+TEST(DurableWriterDiskFull, TheErrorIsTimedWhenTheFileSystemRefusedNotWhenItWasThrown) {
+  // Two threads hitting a full disk: the sequencer reports the write refused
+  // first, so the time must be the refusal's, whatever came between.
+  const ScratchDir dir{"horizon-durable-test"};
+  const auto writer = std::make_shared<FakeFileWriter>();
+  writer->fill_now();
+  const DurableWriter disk(writer, std::make_shared<SlowFreeSpace>(), dir.path());
+  const auto before = std::chrono::steady_clock::now();
+  const StoreError error =
+      store_error_of([&] { disk.write(dir.path() / "lamps.json", std::string_view("{}"), "x"); });
+  const auto caught = std::chrono::steady_clock::now();
+  EXPECT_EQ(error.code(), StoreErrorCode::DiskFull);
+  EXPECT_GE(error.when(), before);
+  // The probe's 400 ms lie between the refusal and the catch; the refusal
+  // itself is a lock and a throw, given half of that on a starved machine.
+  EXPECT_GE(caught - before, SlowFreeSpace::kDelay);
+  EXPECT_LT(error.when() - before, SlowFreeSpace::kDelay / 2);
 }
 
 TEST_F(StoreDiskFull, AnImageStoredWhoseManifestCannotBeWrittenIsKeptRecordedInMemory) {

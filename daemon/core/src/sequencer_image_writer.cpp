@@ -62,16 +62,21 @@ void ImageWriter::run(std::stop_token stop) {
     writing_ = true;
     lock.unlock();
     std::exception_ptr failed;
+    auto failed_at = std::chrono::steady_clock::now();
     try {
       write();
+    } catch (const StoreError& error) {
+      failed = std::current_exception();
+      failed_at = error.when();
     } catch (...) {
       failed = std::current_exception();
+      failed_at = std::chrono::steady_clock::now();
     }
     lock.lock();
     writing_ = false;
     if (failed && !failure_) {
       failure_ = failed;
-      failed_at_ = std::chrono::steady_clock::now();
+      failed_at_ = failed_at;
     }
     changed_.notify_all();
   }

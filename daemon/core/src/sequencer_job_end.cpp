@@ -27,7 +27,7 @@ nlohmann::json failure_json(const std::optional<Failure>& failure) {
 struct JobEnding {
   std::optional<Failure> failure;
   nlohmann::json checks = nlohmann::json::object();
-  std::chrono::steady_clock::time_point when;  // the failure was caught
+  std::chrono::steady_clock::time_point when;  // the store met the failure, or it was caught
 };
 
 template <typename Job>
@@ -43,6 +43,8 @@ JobEnding run_catching(Job&& job) {
     ending.checks = failure.checks();
   } catch (const StoreError& error) {
     ending.failure = Failure{failure_code_of(error), error.what()};
+    ending.when = error.when();
+    return ending;
   } catch (const std::exception& error) {
     ending.failure = Failure{"internal", std::string("the sequencer failed: ") + error.what()};
   } catch (...) {

@@ -39,16 +39,18 @@ void DurableWriter::run(const std::string& what, std::uintmax_t bytes,
   try {
     step();
   } catch (const std::system_error& error) {
-    fail(what, bytes, error);
+    fail(what, bytes, error, std::chrono::steady_clock::now());
   }
 }
 
 void DurableWriter::fail(const std::string& what, std::uintmax_t bytes,
-                         const std::system_error& error) const {
+                         const std::system_error& error,
+                         std::chrono::steady_clock::time_point refused) const {
   const std::string sized = bytes > 0 ? what + " (" + bytes_text(bytes, Rounding::Up) + ")" : what;
   // The errno's text only: error.what() names the file by its absolute path.
   if (!is_disk_full(error.code())) {
-    throw StoreError(StoreErrorCode::Io, "cannot store " + sized + ": " + error.code().message());
+    throw StoreError(StoreErrorCode::Io, "cannot store " + sized + ": " + error.code().message(),
+                     refused);
   }
   std::string free_text;
   try {
@@ -57,7 +59,7 @@ void DurableWriter::fail(const std::string& what, std::uintmax_t bytes,
   } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): the sizes are a courtesy
   }
   throw StoreError(StoreErrorCode::DiskFull,
-                   "cannot store " + sized + ": the disk is full" + free_text);
+                   "cannot store " + sized + ": the disk is full" + free_text, refused);
 }
 
 }  // namespace horizon::daemon

@@ -6,6 +6,7 @@
 // quota (what could not be written, its size, what is free), Io otherwise.
 // Messages name files relative to the state directory, never by absolute path.
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -36,8 +37,11 @@ class DurableWriter {
   void run(const std::string& what, std::uintmax_t bytes, const std::function<void()>& step) const;
 
  private:
+  // `refused` is when the file system said no: of two writes refused in two
+  // threads, the first is the cause the job reports.
   [[noreturn]] void fail(const std::string& what, std::uintmax_t bytes,
-                         const std::system_error& error) const;
+                         const std::system_error& error,
+                         std::chrono::steady_clock::time_point refused) const;
 
   std::shared_ptr<const FileWriter> writer_;
   std::shared_ptr<const FreeSpaceProbe> free_space_;

@@ -3,6 +3,7 @@
 // What goes wrong in the session store, with a stable code for the API and a
 // sentence the technician can act on.
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -31,12 +32,17 @@ std::string_view code_name(StoreErrorCode code);
 
 class StoreError : public std::runtime_error {
  public:
-  StoreError(StoreErrorCode code, const std::string& message)
-      : std::runtime_error(message), code_(code) {}
+  StoreError(StoreErrorCode code, const std::string& message,
+             std::chrono::steady_clock::time_point when = std::chrono::steady_clock::now())
+      : std::runtime_error(message), code_(code), when_(when) {}
   StoreErrorCode code() const { return code_; }
+  // When the file system refused (not when a caller caught it): of two writes failing
+  // on a full disk in two threads, the one that failed first is the cause.
+  std::chrono::steady_clock::time_point when() const { return when_; }
 
  private:
   StoreErrorCode code_;
+  std::chrono::steady_clock::time_point when_;
 };
 
 }  // namespace horizon::daemon

@@ -33,7 +33,8 @@ target_link_libraries(horizon_pipeline
 # with -O2): the integration baseline's passes and sweeps here, the loops over
 # the eight lamps below. Only for those files: GCC 12 gives false -Wrestrict
 # warnings in <string> at -O3.
-set_source_files_properties(src/integrate.cpp src/height_horizons.cpp PROPERTIES
+set_source_files_properties(src/integrate.cpp src/height_horizons.cpp src/poisson_dct.cpp
+                            src/normal_slopes.cpp src/height_field.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>")
 
 # Shadow detection's first pass, the reference correction and the normals

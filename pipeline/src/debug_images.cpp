@@ -105,7 +105,16 @@ nlohmann::json debug_summary(const PipelineResult& result) {
     }
     lamps[result.lamp_names[k]] = lamp;
   }
-  return {{"lamps", lamps}, {"ridge_colour_scale_mm", {0.0, highest_ridge_mm(result)}}};
+  nlohmann::json summary = {{"lamps", lamps},
+                            {"ridge_colour_scale_mm", {0.0, highest_ridge_mm(result)}}};
+  if (!result.height.height_mm.empty()) {
+    const HeightField& h = result.height;
+    summary["height_field"] = {{"anchors", h.anchors},
+                               {"bounds", h.bounds},
+                               {"held", h.held},
+                               {"iterations", h.iterations}};
+  }
+  return summary;
 }
 
 }  // namespace horizon::pipeline

@@ -59,6 +59,7 @@ struct Candidate {
   bool accepted = false;
   float height_mm = 0.0F;
   cv::Vec2f point_mm;
+  cv::Vec2f end_px;
 };
 
 // The two-steps, far-end and aperture tests and the height for one pixel.
@@ -95,6 +96,7 @@ Candidate test_pixel(const StateMap& map, const cv::Matx33d& px_to_mm, const cv:
   const double lamp_run_mm = std::hypot(lamp_mm[0] - end.x, lamp_mm[1] - end.y);
   c.height_mm = static_cast<float>(run_mm * lamp_mm[2] / std::max(lamp_run_mm, 1e-9));
   c.point_mm = cv::Vec2f(static_cast<float>(edge.x), static_cast<float>(edge.y));
+  c.end_px = cv::Vec2f(static_cast<float>(end_px.x), static_cast<float>(end_px.y));
   c.accepted = true;
   return c;
 }
@@ -110,6 +112,7 @@ void link_gaps(const std::vector<cv::Point>& rejected, LampRidges& out, int gap,
     cv::Point at;
     float height;
     cv::Vec2f point;
+    cv::Vec2f end;
   };
   std::vector<Link> links;
   std::vector<cv::Point> near;
@@ -142,11 +145,13 @@ void link_gaps(const std::vector<cv::Point>& rejected, LampRidges& out, int gap,
     const cv::Point a = cv::Point(col, row) + near[static_cast<size_t>(best_i)];
     const cv::Point b = cv::Point(col, row) + near[static_cast<size_t>(best_j)];
     links.push_back({here, 0.5F * (out.height_mm.at<float>(a) + out.height_mm.at<float>(b)),
-                     0.5F * (out.point_mm.at<cv::Vec2f>(a) + out.point_mm.at<cv::Vec2f>(b))});
+                     0.5F * (out.point_mm.at<cv::Vec2f>(a) + out.point_mm.at<cv::Vec2f>(b)),
+                     0.5F * (out.end_px.at<cv::Vec2f>(a) + out.end_px.at<cv::Vec2f>(b))});
   }
   for (const Link& link : links) {
     out.height_mm.at<float>(link.at) = link.height;
     out.point_mm.at<cv::Vec2f>(link.at) = link.point;
+    out.end_px.at<cv::Vec2f>(link.at) = link.end;
     out.ridge.at<std::uint8_t>(link.at) = kOn;
     ridge_pixels.push_back(link.at);
     ++out.accepted;
@@ -259,6 +264,7 @@ LampRidges find_ridges(const LampShadows& shadows, const cv::Vec3d& lamp_mm,
   out.ridge = detail::zeroed_mat(size, CV_8UC1);
   out.height_mm = detail::zeroed_mat(size, CV_32FC1);
   out.point_mm = detail::zeroed_mat(size, CV_32FC2);
+  out.end_px = detail::zeroed_mat(size, CV_32FC2);
   std::vector<RowFinds> finds(static_cast<size_t>(size.height));
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
@@ -282,6 +288,7 @@ LampRidges find_ridges(const LampShadows& shadows, const cv::Vec3d& lamp_mm,
         out.ridge.at<std::uint8_t>(row, col) = kOn;
         out.height_mm.at<float>(row, col) = c.height_mm;
         out.point_mm.at<cv::Vec2f>(row, col) = c.point_mm;
+        out.end_px.at<cv::Vec2f>(row, col) = c.end_px;
       }
     }
   });

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/integrate.hpp"
 #include "horizon/pipeline/io/compass_pick.hpp"
 #include "horizon/pipeline/io/directions.hpp"
 
@@ -184,6 +185,43 @@ void for_each_lamp(size_t lamps, Work&& work) {
   });
 }
 
+// The agreement with every light's shadows, the extras first: where
+// observations conflict (a detection error), the repeated corrections end
+// nearest the last ones, and the eight's are the ones the maps were built on.
+void agree_with_every_light(PipelineResult& result, const PipelineParams& params,
+                            const cv::Mat& world_mm) {
+  std::vector<LampShadows> all = result.extra_shadows;
+  all.insert(all.end(), result.shadows.begin(), result.shadows.end());
+  std::vector<cv::Vec3d> positions = result.extra_lamp_positions_mm;
+  positions.insert(positions.end(), result.lamp_positions_mm.begin(),
+                   result.lamp_positions_mm.end());
+  agree_with_shadows(result.horizons, all, positions, result.geometry.px_to_mm, world_mm,
+                     params.horizon.agreement_margin_deg);
+}
+
+// horizon.method height_field: every light's ridges (a dome's extras too)
+// fitted with the normals, the exact horizons of the heights, then the
+// captured shadows' agreement, which wins where it is certain.
+void horizons_of_height_field(PipelineResult& result, const PipelineParams& params,
+                              const cv::Mat& world_mm) {
+  const cv::Matx33d& px_to_mm = result.geometry.px_to_mm;
+  std::vector<LampRidges> ridges = result.ridges;
+  ridges.resize(result.ridges.size() + result.extra_shadows.size());
+  for_each_lamp(result.extra_shadows.size(), [&](size_t k) {
+    ridges[result.ridges.size() + k] = find_ridges(
+        result.extra_shadows[k], result.extra_lamp_positions_mm[k], px_to_mm, params.ridges);
+  });
+  result.height = fit_height_field(result.normals, ridges, px_to_mm, params.height_field);
+  const std::array<cv::Mat, 8> horizons = horizons_from_heights(result.height.height_mm, px_to_mm);
+  result.horizons.clear();
+  for (size_t k = 0; k < horizons.size(); ++k) {
+    const StandardDirection& direction = kStandardDirections[k];
+    result.horizons.push_back({direction.name, direction.azimuth_deg, horizons[k], {}, {}});
+  }
+  if (params.horizon.agree_with_shadows)
+    agree_with_every_light(result, params, world_mm);
+}
+
 }  // namespace
 
 std::string_view pipeline_version() {
@@ -230,12 +268,19 @@ nlohmann::json to_json(const PipelineParams& p) {
         {"link_gap_px", p.ridges.link_gap_px},
         {"smoothing_radius_px", p.ridges.smoothing_radius_px}}},
       {"horizon",
-       {{"rule",
+       {{"method", p.horizon.method == HorizonParams::Method::ridges ? "ridges" : "height_field"},
+        {"rule",
          p.horizon.rule == HorizonParams::Rule::first_ridge ? "first_ridge" : "highest_ridge"},
         {"combine_radius_px", p.horizon.combine_radius_px},
         {"opposing_span", p.horizon.opposing_span},
         {"agree_with_shadows", p.horizon.agree_with_shadows},
         {"agreement_margin_deg", p.horizon.agreement_margin_deg}}},
+      {"height_field",
+       {{"shadow_weight", p.height_field.shadow_weight},
+        {"untrusted_step_weight", p.height_field.untrusted_step_weight},
+        {"rounds", p.height_field.rounds},
+        {"max_iterations", p.height_field.max_iterations},
+        {"tolerance", p.height_field.tolerance}}},
   };
 }
 
@@ -286,6 +331,10 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     });
   });
   clock.run("horizon", 0.85, [&] {
+    if (params.horizon.method == HorizonParams::Method::height_field) {
+      horizons_of_height_field(result, params, world_mm);
+      return;
+    }
     result.horizons = horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
                                    result.geometry.px_to_mm, world_mm, params.horizon);
     // Every light's shadows constrain the horizons, not only the eight
@@ -293,15 +342,8 @@ PipelineResult run_pipeline(const Session& session, const PipelineParams& params
     // The eight go last: where observations conflict (a detection error),
     // the repeated corrections end nearest the last ones, and the eight's
     // are the ones the walk was built on.
-    if (!result.extra_shadows.empty() && params.horizon.agree_with_shadows) {
-      std::vector<LampShadows> all = result.extra_shadows;
-      all.insert(all.end(), result.shadows.begin(), result.shadows.end());
-      std::vector<cv::Vec3d> positions = result.extra_lamp_positions_mm;
-      positions.insert(positions.end(), result.lamp_positions_mm.begin(),
-                       result.lamp_positions_mm.end());
-      agree_with_shadows(result.horizons, all, positions, result.geometry.px_to_mm, world_mm,
-                         params.horizon.agreement_margin_deg);
-    }
+    if (!result.extra_shadows.empty() && params.horizon.agree_with_shadows)
+      agree_with_every_light(result, params, world_mm);
   });
   if (progress)
     progress("done", 1.0);

@@ -24,8 +24,12 @@ std::vector<cv::Vec3d> far_lamps() {
 }
 
 LampRidges no_ridges() {
-  return {cv::Mat::zeros(kRidgeSize, CV_8UC1), cv::Mat::zeros(kRidgeSize, CV_32FC1),
-          cv::Mat::zeros(kRidgeSize, CV_32FC2), 0, 0};
+  return {cv::Mat::zeros(kRidgeSize, CV_8UC1),
+          cv::Mat::zeros(kRidgeSize, CV_32FC1),
+          cv::Mat::zeros(kRidgeSize, CV_32FC2),
+          cv::Mat::zeros(kRidgeSize, CV_32FC2),
+          0,
+          0};
 }
 
 // A ridge pixel by hand, its occluding point half a pixel north of its centre.

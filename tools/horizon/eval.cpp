@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "commands.hpp"
 #include "horizon/pipeline/io/atomic_file.hpp"
@@ -25,6 +26,7 @@ struct EvalOptions {
   bool no_white = false;
   int dome_lights = 0;
   bool drop_highlights = false;
+  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::ridges;
 };
 
 int run_eval(EvalOptions options) {
@@ -62,6 +64,7 @@ int run_eval(EvalOptions options) {
   }
   tools::EvaluationOptions evaluation_options;
   evaluation_options.params.normals.drop_highlights = options.drop_highlights;
+  evaluation_options.params.horizon.method = options.horizon_method;
   evaluation_options.noise = options.rig.noise;
   ProgressBar bar("eval: " + rig.bench.scene.name);
   tools::Evaluation evaluation = tools::evaluate(
@@ -110,6 +113,16 @@ void add_eval_command(CLI::App& app, Action& run) {
   command->add_flag(
       "--drop-highlights", options->drop_highlights,
       "leave specular highlights out of the normals' fit (docs/pipeline.md, stage 3)");
+  command
+      ->add_option("--horizon-method", options->horizon_method,
+                   "ridges (the paper's sweeps from the ridges, default) or height_field (exact "
+                   "horizons of a height field fitted to the normals, ridges and shadows; "
+                   "docs/pipeline.md)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, pipeline::HorizonParams::Method>{
+              {"ridges", pipeline::HorizonParams::Method::ridges},
+              {"height_field", pipeline::HorizonParams::Method::height_field}},
+          CLI::ignore_case));
   command->add_flag("--no-white", options->no_white,
                     "process the capture without its white references, as an import without "
                     "one (each lamp's field estimated from the targets)");

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
@@ -34,10 +35,12 @@ struct ProcessOptions {
   fs::path out;
   bool force = false;
   bool drop_highlights = false;
+  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::ridges;
   bool debug = false;
 };
 
-// debug/ inside the staged maps folder: the per-lamp images and their summary.
+// debug/ inside the staged maps folder: the per-lamp images and their summary,
+// and the fitted height field when the horizon method made one.
 void write_debug(const fs::path& maps, const pipeline::PipelineResult& result) {
   const fs::path folder = maps / "debug";
   fs::create_directories(folder);
@@ -46,6 +49,13 @@ void write_debug(const fs::path& maps, const pipeline::PipelineResult& result) {
     if (!cv::imencode(".png", debug.image, png))
       throw std::runtime_error("could not encode debug/" + debug.file);
     pipeline::write_file_atomically(folder / debug.file, png);
+  }
+  if (!result.height.height_mm.empty()) {
+    // The fitted heights as they are (32-bit float mm), for measuring.
+    std::vector<unsigned char> tiff;
+    if (!cv::imencode(".tiff", result.height.height_mm, tiff))
+      throw std::runtime_error("could not encode debug/height_mm.tiff");
+    pipeline::write_file_atomically(folder / "height_mm.tiff", tiff);
   }
   pipeline::write_file_atomically(folder / "summary.json",
                                   pipeline::debug_summary(result).dump(2) + "\n");
@@ -94,6 +104,7 @@ int run_process(const ProcessOptions& options) {
   }
   pipeline::PipelineParams params;
   params.normals.drop_highlights = options.drop_highlights;
+  params.horizon.method = options.horizon_method;
   ProgressBar bar("processing " + session.manifest.id);
   pipeline::PipelineResult result;
   try {
@@ -139,6 +150,16 @@ void add_process_command(CLI::App& app, Action& run) {
   command->add_flag("--drop-highlights", options->drop_highlights,
                     "leave specular highlights out of the normals' fit (polished metal, glossy "
                     "prints; docs/pipeline.md, stage 3)");
+  command
+      ->add_option("--horizon-method", options->horizon_method,
+                   "ridges (the paper's sweeps from the ridges, default) or height_field (exact "
+                   "horizons of a height field fitted to the normals, ridges and shadows; "
+                   "docs/pipeline.md)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, pipeline::HorizonParams::Method>{
+              {"ridges", pipeline::HorizonParams::Method::ridges},
+              {"height_field", pipeline::HorizonParams::Method::height_field}},
+          CLI::ignore_case));
   command->add_flag("--debug", options->debug,
                     "also write debug/: per lamp the shadow threshold, masks, cast/attached "
                     "labels and ridges");

@@ -12,6 +12,11 @@
 namespace horizon::pipeline {
 
 struct HorizonParams {
+  enum class Method {
+    ridges,        // the paper's: sweeps from the ridges (`rule` below)
+    height_field,  // exact horizons of the fitted height field (height_field.hpp)
+  };
+  Method method = Method::ridges;
   enum class Rule {
     first_ridge,    // the paper's: the first valid ridge met walking toward the lamp
     highest_ridge,  // the highest horizon over every valid ridge within reach

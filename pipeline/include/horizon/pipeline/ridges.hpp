@@ -33,6 +33,7 @@ struct LampRidges {
   cv::Mat ridge;       // CV_8UC1 255 = ridge pixel
   cv::Mat height_mm;   // CV_32FC1 ridge height above the shadow's far end; 0 off ridges
   cv::Mat point_mm;    // CV_32FC2 world (x, y) of the occluding point (the shadow's edge)
+  cv::Mat end_px;      // CV_32FC2 pixel (col, row) of the shadow's far end the height is above
   int candidates = 0;  // boundary pixels tested
   int accepted = 0;    // ridge pixels, linked ones included
 };

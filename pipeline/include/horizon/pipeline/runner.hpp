@@ -13,6 +13,7 @@
 
 #include "horizon/pipeline/estimated_field.hpp"
 #include "horizon/pipeline/geometry.hpp"
+#include "horizon/pipeline/height_field.hpp"
 #include "horizon/pipeline/horizon.hpp"
 #include "horizon/pipeline/io/maps.hpp"
 #include "horizon/pipeline/io/session.hpp"
@@ -34,6 +35,7 @@ struct PipelineParams {
   ShadowParams shadows;
   RidgeParams ridges;
   HorizonParams horizon;
+  HeightFieldParams height_field;  // horizon.method height_field
 };
 
 nlohmann::json to_json(const PipelineParams& params);
@@ -61,6 +63,7 @@ struct PipelineResult {
   std::vector<LampShadows> shadows;  // same order as the lamps
   std::vector<LampRidges> ridges;    // same order
   std::vector<HorizonMap> horizons;  // standard order N, NE, ... NW
+  HeightField height;                // horizon.method height_field; empty otherwise
   // A dome's lights beyond the eight (an import with --pick all): corrected
   // and their shadows detected with the eight's normals, and used by the
   // horizon stage's agreement; the maps' ridges come from the eight.

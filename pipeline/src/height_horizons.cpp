@@ -193,16 +193,26 @@ cv::Mat horizon_toward(const cv::Mat& height, const SweepPlan& plan) {
 
 }  // namespace
 
-std::array<cv::Mat, 8> horizons_from_heights(const cv::Mat& height_mm,
-                                             const cv::Matx33d& px_to_mm) {
+std::vector<cv::Mat> horizons_from_heights(const cv::Mat& height_mm, const cv::Matx33d& px_to_mm,
+                                           const std::vector<double>& azimuths_deg) {
   if (height_mm.type() != CV_32FC1 || height_mm.empty())
     throw std::invalid_argument("horizons_from_heights needs a non-empty CV_32FC1 height map");
   const cv::Matx22d j = detail::centre_jacobian(px_to_mm, height_mm.size());
+  std::vector<cv::Mat> horizons;
+  for (const double azimuth : azimuths_deg)
+    horizons.push_back(horizon_toward(height_mm, plan_sweep(azimuth, j, height_mm.size())));
+  return horizons;
+}
+
+std::array<cv::Mat, 8> horizons_from_heights(const cv::Mat& height_mm,
+                                             const cv::Matx33d& px_to_mm) {
+  std::vector<double> azimuths;
+  for (int k = 0; k < 8; ++k)
+    azimuths.push_back(45.0 * k);
+  std::vector<cv::Mat> found = horizons_from_heights(height_mm, px_to_mm, azimuths);
   std::array<cv::Mat, 8> horizons;
-  for (std::size_t k = 0; k < horizons.size(); ++k) {
-    const double azimuth = 45.0 * static_cast<double>(k);
-    horizons[k] = horizon_toward(height_mm, plan_sweep(azimuth, j, height_mm.size()));
-  }
+  for (std::size_t k = 0; k < horizons.size(); ++k)
+    horizons[k] = found[k];
   return horizons;
 }
 

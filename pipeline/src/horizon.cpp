@@ -174,16 +174,16 @@ double lowest_lamp_sine(const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33
 
 constexpr int kAgreementPasses = 8;
 
-using DirectionRows = std::array<float*, kDirections>;
+using DirectionRows = std::vector<float*>;          // one row per map
 using MaskRows = std::vector<const std::uint8_t*>;  // one row per lamp
 
 // One pass of the agreement at one pixel (docs/pipeline.md): each lamp's
 // observation, in lamp order, with the smallest change of the two maps
 // around its azimuth. Returns whether anything changed.
-bool agree_at_pixel(const DirectionRows& h, const MaskRows& cast_row, const MaskRows& valid_row,
-                    const MaskRows& shadow_row, int col, float highest,
-                    const std::vector<cv::Vec3d>& lamps_mm, cv::Vec2f p, double margin_deg,
-                    double every_lamp_above_deg) {
+bool agree_at_pixel(const DirectionRows& h, const detail::DirectionRing& ring,
+                    const MaskRows& cast_row, const MaskRows& valid_row, const MaskRows& shadow_row,
+                    int col, float highest, const std::vector<cv::Vec3d>& lamps_mm, cv::Vec2f p,
+                    double margin_deg, double every_lamp_above_deg) {
   const bool lit_agrees = highest == 0.0F || highest + margin_deg < every_lamp_above_deg;
   // A lit pixel whose every horizon is below its lamp needs nothing.
   const double highest_sine = std::sin((highest + margin_deg) / kDegrees);
@@ -200,7 +200,7 @@ bool agree_at_pixel(const DirectionRows& h, const MaskRows& cast_row, const Mask
       continue;
     const double elevation = std::asin(ray.direction[2]) * kDegrees;
     const detail::AzimuthBracket bracket =
-        detail::azimuth_bracket(std::atan2(ray.direction[0], ray.direction[1]) * kDegrees);
+        ring.bracket(std::atan2(ray.direction[0], ray.direction[1]) * kDegrees);
     const double wb = bracket.weight;
     const double wa = 1.0 - wb;
     float& ha = h[static_cast<size_t>(bracket.lower)][col];
@@ -274,8 +274,8 @@ std::vector<HorizonMap> horizon_maps(const std::vector<LampShadows>& shadows,
 void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampShadows>& shadows,
                         const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
                         const cv::Mat& world_mm, double margin_deg) {
-  if (maps.size() != kDirections || shadows.size() != lamps_mm.size() || shadows.empty())
-    throw std::invalid_argument("the agreement needs the eight maps and one position per lamp");
+  if (maps.size() < 2 || shadows.size() != lamps_mm.size() || shadows.empty())
+    throw std::invalid_argument("the agreement needs the maps and one position per lamp");
   if (world_mm.size() != maps[0].elevation_deg.size() || world_mm.type() != CV_32FC2)
     throw std::invalid_argument("the agreement needs a CV_32FC2 world position per pixel");
   for (const LampShadows& lamp : shadows) {
@@ -284,6 +284,13 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
       throw std::invalid_argument("the agreement needs every lamp's shadows at the maps' size");
   }
   const cv::Size size = maps[0].elevation_deg.size();
+  std::vector<double> azimuths;
+  for (const HorizonMap& map : maps) {
+    if (map.elevation_deg.size() != size || map.elevation_deg.type() != CV_32FC1)
+      throw std::invalid_argument("the agreement needs every map CV_32FC1 at one size");
+    azimuths.push_back(map.azimuth_deg);
+  }
+  const detail::DirectionRing ring(azimuths);
   // Below every lamp's elevation at every pixel: a lit pixel whose highest
   // horizon (with the margin) is lower needs no lamp's ray at all.
   const double lowest = lowest_lamp_sine(lamps_mm, px_to_mm, size);
@@ -299,14 +306,14 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
       // values, clamps), so cv::max is std::max here.
       cv::max(maps[0].elevation_deg.row(row), 0.0, highest_row);
       shadows[0].cast.row(row).copyTo(any_cast_row);
-      for (size_t k = 1; k < kDirections; ++k)
+      for (size_t k = 1; k < maps.size(); ++k)
         cv::max(highest_row, maps[k].elevation_deg.row(row), highest_row);
       for (size_t k = 1; k < shadows.size(); ++k)
         cv::bitwise_or(any_cast_row, shadows[k].cast.row(row), any_cast_row);
       const float* highest_at = highest_row.ptr<float>();
       const std::uint8_t* any_cast = any_cast_row.ptr<std::uint8_t>();
-      DirectionRows h{};
-      for (size_t k = 0; k < kDirections; ++k)
+      DirectionRows h(maps.size());
+      for (size_t k = 0; k < maps.size(); ++k)
         h[k] = maps[k].elevation_deg.ptr<float>(row);
       MaskRows cast_row(shadows.size()), valid_row(shadows.size()), shadow_row(shadows.size());
       for (size_t k = 0; k < shadows.size(); ++k) {
@@ -326,12 +333,12 @@ void agree_with_shadows(std::vector<HorizonMap>& maps, const std::vector<LampSha
         // one lamp's constraint, until none changes anything.
         float highest = highest_at[col];
         for (int pass = 0; pass < kAgreementPasses; ++pass) {
-          if (!agree_at_pixel(h, cast_row, valid_row, shadow_row, col, highest, lamps_mm,
+          if (!agree_at_pixel(h, ring, cast_row, valid_row, shadow_row, col, highest, lamps_mm,
                               world_mm.ptr<cv::Vec2f>(row)[col], margin_deg, every_lamp_above_deg))
             break;
           highest = 0.0F;
-          for (size_t k = 0; k < kDirections; ++k)
-            highest = std::max(highest, h[k][col]);
+          for (const float* map_row : h)
+            highest = std::max(highest, map_row[col]);
         }
       }
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "azimuth_bracket.hpp"
 #include "horizon/pipeline/geometry.hpp"
@@ -17,9 +18,13 @@ using detail::kStandardStepDeg;
 using detail::wrap_azimuth;
 constexpr double kDegPerRad = 180.0 / CV_PI;
 
-// The eight horizon maps indexed as kStandardDirections (N, NE, ... NW),
-// found by their azimuth so the order of maps.directions does not matter.
-using StandardHorizons = std::array<const cv::Mat*, kStandardDirections.size()>;
+// Every horizon map of the maps folder and their ring of azimuths: the eight
+// standard directions at least, and any between them (16 or 32 directions),
+// whatever the order of maps.directions.
+struct Horizons {
+  std::vector<const cv::Mat*> maps;
+  detail::DirectionRing ring;
+};
 
 // Index into kStandardDirections of a standard azimuth, or -1.
 int standard_index(double azimuth_deg) {
@@ -31,24 +36,36 @@ int standard_index(double azimuth_deg) {
   return static_cast<int>(k) % static_cast<int>(kStandardDirections.size());
 }
 
-StandardHorizons standard_horizons(const Maps& maps) {
-  StandardHorizons found{};
+void check_map(const Maps& maps, const HorizonMap& direction) {
+  const cv::Mat& m = direction.elevation_deg;
+  if (m.type() != CV_32FC1 || m.cols != maps.width || m.rows != maps.height) {
+    throw std::invalid_argument("relight: the horizon map of " + direction.name + " is not a " +
+                                std::to_string(maps.width) + "x" + std::to_string(maps.height) +
+                                " CV_32FC1 map");
+  }
+}
+
+Horizons horizons_of(const Maps& maps) {
+  std::array<bool, kStandardDirections.size()> standard{};
+  std::vector<const cv::Mat*> found;
+  std::vector<double> azimuths;
   for (const HorizonMap& direction : maps.directions) {
-    const int k = standard_index(direction.azimuth_deg);
-    if (k < 0 || found[k] != nullptr) {
+    const double a = wrap_azimuth(direction.azimuth_deg);
+    const bool repeated = std::any_of(azimuths.begin(), azimuths.end(),
+                                      [&](double b) { return std::abs(a - b) < 1e-6; });
+    if (repeated) {
       continue;
     }
-    const cv::Mat& m = direction.elevation_deg;
-    if (m.type() != CV_32FC1 || m.cols != maps.width || m.rows != maps.height) {
-      throw std::invalid_argument("relight: the horizon map of " + direction.name + " is not a " +
-                                  std::to_string(maps.width) + "x" + std::to_string(maps.height) +
-                                  " CV_32FC1 map");
+    check_map(maps, direction);
+    if (const int k = standard_index(a); k >= 0) {
+      standard[static_cast<std::size_t>(k)] = true;
     }
-    found[k] = &m;
+    found.push_back(&direction.elevation_deg);
+    azimuths.push_back(a);
   }
   std::string missing;
-  for (std::size_t k = 0; k < found.size(); ++k) {
-    if (found[k] == nullptr) {
+  for (std::size_t k = 0; k < standard.size(); ++k) {
+    if (!standard[k]) {
       missing += (missing.empty() ? "" : " ") + std::string(kStandardDirections[k].name);
     }
   }
@@ -57,42 +74,34 @@ StandardHorizons standard_horizons(const Maps& maps) {
                                 "; all eight standard directions (" + standard_direction_names() +
                                 ") are needed");
   }
-  return found;
+  return {std::move(found), detail::DirectionRing(azimuths)};
 }
 
-// The two standard directions around an azimuth and the weight of the second.
+// The two directions around an azimuth and the weight of the second.
 struct Bracket {
   int lower;
   int upper;
   float t;  // 0 at `lower`, 1 at `upper`
 };
 
-Bracket bracket(double azimuth_deg) {
-  const detail::AzimuthBracket b = detail::azimuth_bracket(azimuth_deg);
+Bracket bracket(const Horizons& horizons, double azimuth_deg) {
+  const detail::AzimuthBracket b = horizons.ring.bracket(azimuth_deg);
   return {b.lower, b.upper, static_cast<float>(b.weight)};
 }
 
-// The same for a bearing in [-180, 180] degrees, as atan2 gives it, without
-// bracket()'s fmod and floor: this runs at every pixel of a positional light.
-Bracket bracket_of_bearing(float azimuth_deg) {
-  static_assert(kStandardDirections.size() == 8);
-  const float s = (azimuth_deg < 0.0f ? azimuth_deg + 360.0f : azimuth_deg) / 45.0f;
-  const int below = static_cast<int>(s);  // s >= 0: truncation is floor
-  const int lower = below & 7;            // 360 degrees is N
-  return {lower, (lower + 1) & 7, s - static_cast<float>(below)};
-}
-
-// One row of each of the eight maps, so a pixel's interpolation is two loads.
+// One row of each map, so a pixel's interpolation is two loads.
 struct HorizonRows {
-  std::array<const float*, kStandardDirections.size()> rows;
+  std::vector<const float*> rows;
 
-  HorizonRows(const StandardHorizons& maps, int row) {
-    for (std::size_t k = 0; k < maps.size(); ++k) {
-      rows[k] = maps[k]->ptr<float>(row);
+  HorizonRows(const Horizons& horizons, int row) {
+    rows.reserve(horizons.maps.size());
+    for (const cv::Mat* map : horizons.maps) {
+      rows.push_back(map->ptr<float>(row));
     }
   }
   float at(int col, const Bracket& b) const {
-    return rows[b.lower][col] * (1.0f - b.t) + rows[b.upper][col] * b.t;
+    return rows[static_cast<std::size_t>(b.lower)][col] * (1.0f - b.t) +
+           rows[static_cast<std::size_t>(b.upper)][col] * b.t;
   }
 };
 
@@ -104,22 +113,24 @@ struct PixelLight {
   Bracket bracket;
 };
 
-PixelLight directional_light(const RelightLight& light) {
+PixelLight directional_light(const RelightLight& light, const Horizons& horizons) {
   const double az = light.azimuth_deg / kDegPerRad;
   const double el = light.elevation_deg / kDegPerRad;
   const cv::Vec3d l(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el));
   // Keep the caller's angles rather than re-deriving them from l: at 90 degrees
   // the azimuth is lost, and a standard azimuth must hit its map exactly.
-  return {cv::Vec3f(l), static_cast<float>(light.elevation_deg), bracket(light.azimuth_deg)};
+  return {cv::Vec3f(l), static_cast<float>(light.elevation_deg),
+          bracket(horizons, light.azimuth_deg)};
 }
 
-PixelLight positional_light(const cv::Vec3d& lamp, const cv::Matx33d& h, int col, int row) {
+PixelLight positional_light(const cv::Vec3d& lamp, const cv::Matx33d& h, const Horizons& horizons,
+                            int col, int row) {
   const cv::Point2d p = pixel_to_world(h, col, row);
   const LampRay ray = lamp_ray(lamp, static_cast<float>(p.x), static_cast<float>(p.y));
   const cv::Vec3f& l = ray.direction;
   const float azimuth = std::atan2(l[0], l[1]) * static_cast<float>(kDegPerRad);
   const float elevation = std::asin(std::min(l[2], 1.0f)) * static_cast<float>(kDegPerRad);
-  return {l, elevation, bracket_of_bearing(azimuth)};
+  return {l, elevation, bracket(horizons, azimuth)};
 }
 
 void check_light(const RelightLight& light) {
@@ -208,7 +219,7 @@ RelitImage allocate(cv::Size size) {
 
 // Runs `light_at(col, row)` -> PixelLight for every pixel, rows in parallel.
 template <typename LightAt>
-void shade_all(const Maps& maps, const StandardHorizons& horizons, const RelightParams& params,
+void shade_all(const Maps& maps, const Horizons& horizons, const RelightParams& params,
                LightAt light_at, RelitImage& out) {
   const Edge edge(params.soft_edge_deg);
   const auto ambient = static_cast<float>(params.ambient);
@@ -234,8 +245,8 @@ cv::Mat horizon_toward(const Maps& maps, double azimuth_deg) {
   if (!std::isfinite(azimuth_deg)) {
     throw std::invalid_argument("horizon_toward: the azimuth is not a finite number");
   }
-  const StandardHorizons horizons = standard_horizons(maps);
-  const Bracket b = bracket(azimuth_deg);
+  const Horizons horizons = horizons_of(maps);
+  const Bracket b = bracket(horizons, azimuth_deg);
   cv::Mat out(maps.height, maps.width, CV_32FC1);
   cv::parallel_for_(cv::Range(0, maps.height), [&](const cv::Range& rows) {
     for (int row = rows.start; row < rows.end; ++row) {
@@ -252,10 +263,10 @@ cv::Mat horizon_toward(const Maps& maps, double azimuth_deg) {
 RelitImage relight(const Maps& maps, const RelightLight& light, const RelightParams& params) {
   check_light(light);
   check_inputs(maps, params);
-  const StandardHorizons horizons = standard_horizons(maps);
+  const Horizons horizons = horizons_of(maps);
   RelitImage out = allocate({maps.width, maps.height});
   if (light.kind == RelightLight::Kind::directional) {
-    const PixelLight fixed = directional_light(light);
+    const PixelLight fixed = directional_light(light, horizons);
     shade_all(
         maps, horizons, params, [&](int, int) { return fixed; }, out);
   } else {
@@ -263,7 +274,7 @@ RelitImage relight(const Maps& maps, const RelightLight& light, const RelightPar
     const cv::Matx33d h = maps.homography_px_to_mm;
     shade_all(
         maps, horizons, params,
-        [&](int col, int row) { return positional_light(lamp, h, col, row); }, out);
+        [&](int col, int row) { return positional_light(lamp, h, horizons, col, row); }, out);
   }
   return out;
 }

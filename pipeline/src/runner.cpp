@@ -212,12 +212,15 @@ void horizons_of_height_field(PipelineResult& result, const PipelineParams& para
         result.extra_shadows[k], result.extra_lamp_positions_mm[k], px_to_mm, params.ridges);
   });
   result.height = fit_height_field(result.normals, ridges, px_to_mm, params.height_field);
-  const std::array<cv::Mat, 8> horizons = horizons_from_heights(result.height.height_mm, px_to_mm);
+  const std::vector<StandardDirection> points = compass_points(params.horizon.directions);
+  std::vector<double> azimuths;
+  for (const StandardDirection& point : points)
+    azimuths.push_back(point.azimuth_deg);
+  std::vector<cv::Mat> horizons =
+      horizons_from_heights(result.height.height_mm, px_to_mm, azimuths);
   result.horizons.clear();
-  for (size_t k = 0; k < horizons.size(); ++k) {
-    const StandardDirection& direction = kStandardDirections[k];
-    result.horizons.push_back({direction.name, direction.azimuth_deg, horizons[k], {}, {}});
-  }
+  for (size_t k = 0; k < horizons.size(); ++k)
+    result.horizons.push_back({points[k].name, points[k].azimuth_deg, horizons[k], {}, {}});
   if (params.horizon.agree_with_shadows)
     agree_with_every_light(result, params, world_mm);
 }
@@ -269,6 +272,7 @@ nlohmann::json to_json(const PipelineParams& p) {
         {"smoothing_radius_px", p.ridges.smoothing_radius_px}}},
       {"horizon",
        {{"method", p.horizon.method == HorizonParams::Method::ridges ? "ridges" : "height_field"},
+        {"directions", p.horizon.directions},
         {"rule",
          p.horizon.rule == HorizonParams::Rule::first_ridge ? "first_ridge" : "highest_ridge"},
         {"combine_radius_px", p.horizon.combine_radius_px},

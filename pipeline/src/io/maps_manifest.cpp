@@ -102,10 +102,11 @@ std::optional<HorizonMap> MapsParser::parse_direction(const Node& entry) {
   auto name = fields_.string(entry, "name", Need::Required);
   auto azimuth = fields_.number(entry, "azimuth_deg", Need::Required);
   auto file = fields_.folder_path(entry, "file", Need::Required);
-  const auto standard = name ? standard_azimuth_deg(*name) : std::nullopt;
+  const auto standard = name ? compass_azimuth_deg(*name) : std::nullopt;
   if (name && !standard)
-    fields_.problem(entry.path + ".name", "\"" + *name + "\" is not a standard direction (" +
-                                              standard_direction_names() + ")");
+    fields_.problem(entry.path + ".name",
+                    "\"" + *name + "\" is not a point of the 32-point compass (" +
+                        standard_direction_names() + ", NNE, ENE, ..., NbE, NEbN, ...)");
   if (standard && azimuth && std::abs(*standard - *azimuth) > 1e-9)
     fields_.problem(entry.path + ".azimuth_deg", "direction " + *name + " has azimuth " +
                                                      json(*standard).dump() + ", not " +

@@ -124,7 +124,7 @@ TEST(MapsWrite, RefusesBadMapsBeforeWritingAnything) {
   } catch (const FormatError& error) {
     EXPECT_THAT(error.problems(), Contains(problem("maps.json",
                                                    "directions[2].name: \"UP\" is not "
-                                                   "a standard direction")));
+                                                   "a point of the 32-point compass")));
   }
   maps.directions[2].name = "E";
   try {

@@ -28,8 +28,9 @@ pipeline::HorizonParams::Rule other_rule(pipeline::HorizonParams::Rule rule) {
   return rule == Rule::first_ridge ? Rule::highest_ridge : Rule::first_ridge;
 }
 
+// The eight standard directions at least (the height field's maps hold 16 or 32).
 bool has_all_directions(const pipeline::Maps& maps) {
-  return maps.directions.size() == pipeline::kStandardDirections.size();
+  return maps.directions.size() >= pipeline::kStandardDirections.size();
 }
 
 struct MapSet {
@@ -81,14 +82,24 @@ std::vector<MapSet> map_sets(const SyntheticCapture& capture,
       pipeline::sha256_hex(pipeline::session_manifest_to_json(session.manifest).dump(2));
   const pipeline::Maps captured = pipeline::to_maps(result, session, options.params, sha);
   const pipeline::HorizonParams::Rule rule = options.params.horizon.rule;
+  const bool height_field =
+      options.params.horizon.method == pipeline::HorizonParams::Method::height_field;
   std::vector<MapSet> sets;
-  sets.push_back({{"captured", "captured",
-                   std::string("the pipeline's horizon maps (") + rule_name(rule) + " ridge rule)",
-                   has_all_directions(captured)},
-                  captured});
+  sets.push_back(
+      {{"captured", "captured",
+        height_field
+            ? "the pipeline's horizon maps (height field, " +
+                  std::to_string(options.params.horizon.directions) + " directions)"
+            : std::string("the pipeline's horizon maps (") + rule_name(rule) + " ridge rule)",
+        has_all_directions(captured)},
+       captured});
 
+  // Beside the height field, the ridges method with the same rule; beside
+  // the ridges method, its other rule.
   pipeline::HorizonParams other = options.params.horizon;
-  other.rule = other_rule(rule);
+  other.method = pipeline::HorizonParams::Method::ridges;
+  if (!height_field)
+    other.rule = other_rule(rule);
   const bool stages_ran = result.shadows.size() == pipeline::kStandardDirections.size() &&
                           result.ridges.size() == result.shadows.size();
   std::vector<pipeline::HorizonMap> other_maps;
@@ -103,7 +114,8 @@ std::vector<MapSet> map_sets(const SyntheticCapture& capture,
   }
   pipeline::Maps other_set = with_directions(captured, std::move(other_maps));
   const bool other_ok = has_all_directions(other_set);
-  sets.push_back({{std::string("captured-") + rule_name(other.rule), rule_name(other.rule),
+  const std::string other_id = height_field ? "ridges" : rule_name(other.rule);
+  sets.push_back({{"captured-" + other_id, other_id,
                    std::string("the pipeline's shadows and ridges, horizon maps by the ") +
                        rule_name(other.rule) + " ridge rule",
                    other_ok},

@@ -17,6 +17,9 @@ struct HorizonParams {
     height_field,  // exact horizons of the fitted height field (height_field.hpp)
   };
   Method method = Method::ridges;
+  // Horizon maps of the height field method: 8, 16 or 32 compass points. The
+  // ridges method makes the eight standard ones.
+  int directions = 16;
   enum class Rule {
     first_ridge,    // the paper's: the first valid ridge met walking toward the lamp
     highest_ridge,  // the highest horizon over every valid ridge within reach

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace horizon::pipeline {
 
@@ -30,5 +31,11 @@ cv::Mat integrate_normals(const cv::Mat& normals, const cv::Mat& valid,
 // the world axes the lines sample heights interpolated across them. Throws
 // std::invalid_argument on another type.
 std::array<cv::Mat, 8> horizons_from_heights(const cv::Mat& height_mm, const cv::Matx33d& px_to_mm);
+
+// The same toward any azimuths (compass bearings, degrees), one map each in
+// their order: exact where a sweep line runs through pixel centres, the
+// heights interpolated between two pixels across it elsewhere.
+std::vector<cv::Mat> horizons_from_heights(const cv::Mat& height_mm, const cv::Matx33d& px_to_mm,
+                                           const std::vector<double>& azimuths_deg);
 
 }  // namespace horizon::pipeline

@@ -62,7 +62,7 @@ struct PipelineResult {
   NormalMaps normals;
   std::vector<LampShadows> shadows;  // same order as the lamps
   std::vector<LampRidges> ridges;    // same order
-  std::vector<HorizonMap> horizons;  // standard order N, NE, ... NW
+  std::vector<HorizonMap> horizons;  // N, NE, ... NW (height field: 8, 16 or 32 points from N)
   HeightField height;                // horizon.method height_field; empty otherwise
   // A dome's lights beyond the eight (an import with --pick all): corrected
   // and their shadows detected with the eight's normals, and used by the

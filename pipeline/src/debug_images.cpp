@@ -110,6 +110,7 @@ nlohmann::json debug_summary(const PipelineResult& result) {
   if (!result.height.height_mm.empty()) {
     const HeightField& h = result.height;
     summary["height_field"] = {{"anchors", h.anchors},
+                               {"denied", h.denied},
                                {"bounds", h.bounds},
                                {"held", h.held},
                                {"iterations", h.iterations}};

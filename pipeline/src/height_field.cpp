@@ -4,9 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
+#include "horizon/pipeline/geometry.hpp"
 #include "normal_slopes.hpp"
 #include "plane_jacobian.hpp"
 #include "poisson_dct.hpp"
@@ -31,6 +33,31 @@ struct Steps {
 // cos 60 degrees: a steeper normal is a wall's or a mixed pixel's.
 constexpr float kWallCosine = 0.5f;
 
+// The median residual of the normals' fit over the pixels with a normal.
+float typical_residual(const NormalMaps& normals) {
+  if (normals.residual.empty() || normals.residual.size() != normals.normals.size())
+    return 0.0f;
+  std::vector<float> values;
+  values.reserve(normals.residual.total() / 16 + 1);
+  // Every 4th pixel of every 4th row is plenty for a median.
+  for (int r = 0; r < normals.residual.rows; r += 4) {
+    const float* residual = normals.residual.ptr<float>(r);
+    const auto* valid = normals.valid.empty() ? nullptr : normals.valid.ptr<std::uint8_t>(r);
+    for (int c = 0; c < normals.residual.cols; c += 4) {
+      if ((valid == nullptr || valid[c] != 0) && std::isfinite(residual[c]))
+        values.push_back(residual[c]);
+    }
+  }
+  if (values.empty())
+    return 0.0f;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// A residual this many times the typical one halves a normal's trust.
+constexpr float kResidualScale = 3.0f;
+
 Steps pixel_steps(const NormalMaps& normals, const cv::Matx33d& px_to_mm, double untrusted) {
   const cv::Matx22d j = detail::centre_jacobian(px_to_mm, normals.normals.size());
   const detail::PixelGradients g = detail::pixel_gradients(normals.normals, normals.valid, j);
@@ -41,18 +68,29 @@ Steps pixel_steps(const NormalMaps& normals, const cv::Matx33d& px_to_mm, double
   // (a mixed pixel, a normal steeper than kWallCosine) says nothing of the
   // step's size, and a slope it would impose on its flat neighbours is what
   // bends the ground around tall objects.
+  // And a normal whose fit left a residual well above the image's typical
+  // one (a shadow the detection missed darkening one lamp, a glint) is
+  // trusted less, smoothly: on textured ground beside an object such normals
+  // lean away from it, and integrated they dig a moat around it.
+  const float typical = typical_residual(normals);
   cv::Mat trusted(size, CV_32FC1);
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int r = rows.start; r < rows.end; ++r) {
       const auto* n = normals.normals.ptr<cv::Vec3f>(r);
       const float* w = g.weight.ptr<float>(r);
+      const float* residual = normals.residual.empty() ? nullptr : normals.residual.ptr<float>(r);
       auto* t = trusted.ptr<float>(r);
-      for (int c = 0; c < size.width; ++c)
+      for (int c = 0; c < size.width; ++c) {
         t[c] = w[c] > 0.0f && n[c][2] >= kWallCosine ? 1.0f : 0.0f;
+        if (residual != nullptr && typical > 0.0f && t[c] > 0.0f) {
+          const float excess = residual[c] / (kResidualScale * typical);
+          t[c] = 1.0f / (1.0f + excess * excess);
+        }
+      }
     }
   });
   const auto weight = [&](float ta, float tb) {
-    return ta > 0.0f && tb > 0.0f ? 1.0f : static_cast<float>(untrusted);
+    return std::max(std::min(ta, tb), static_cast<float>(untrusted));
   };
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int r = rows.start; r < rows.end; ++r) {
@@ -111,6 +149,7 @@ struct RidgeEvidence {
   int far = 0;     // the shadow's far end
   float drop = 0;  // the ridge's height over it
   std::size_t first_bound = 0, end_bound = 0;
+  std::size_t first_cap = 0, end_cap = 0;
 };
 
 // A pixel of the ridge's shadow run and how far below the edge the ray over
@@ -120,13 +159,114 @@ struct Bound {
   float drop;
 };
 
+// A lamp's light reaching `lit` past a pixel's own shadow: the pixel's
+// column is at most `limit` above `lit` (the ray to `lit` passes over it),
+// and `lit` lies on the surface around the object, not on its top beside it.
+// Caps only deny misread ridges (denied()): held in the fit as bounds, their
+// pixel-rounded runs measured worse on textured ground than without them.
+struct Cap {
+  int pixel;
+  int lit;
+  float limit;
+};
+
 struct Evidence {
   std::vector<RidgeEvidence> ridges;
   std::vector<Bound> bounds;
+  std::vector<Cap> caps;  // of the ridges' occluding candidates, ridge by ridge
+  int denied = 0;         // ridges the lamps' light denied
 };
 
+// A ridge taller than this many times its lowest cap (and the slack) is denied.
+constexpr float kDeniedFactor = 1.5f;
+
+// What the lamps saw beyond the ridges: a ridge height read from a shadow
+// that was not one (a dark polished face, a merged shadow) would raise its
+// edge far above what every other lamp's light shows. From each candidate
+// edge pixel, away from each lamp, the first pixel that lamp lit caps the
+// edge's height.
+class LitViews {
+ public:
+  LitViews(const std::vector<LampShadows>& shadows, const std::vector<cv::Vec3d>& lamps_mm,
+           const cv::Matx33d& px_to_mm)
+      : shadows_(shadows), lamps_mm_(lamps_mm), px_to_mm_(px_to_mm) {}
+
+  // Two pixels' worth of height at 45 degrees: the shadow lengths behind a
+  // ridge and its caps are each read to about a pixel.
+  double slack_mm() const {
+    const cv::Matx22d j = detail::plane_jacobian(px_to_mm_, 0.0, 0.0);
+    return 2.0 * std::sqrt(std::abs(cv::determinant(j)));
+  }
+
+  void add_caps(int pixel, cv::Size size, std::vector<Cap>& caps) const {
+    const int col = pixel % size.width, row = pixel / size.width;
+    const cv::Point2d at = pixel_to_world(px_to_mm_, col, row);
+    const cv::Matx22d inverse = detail::plane_jacobian(px_to_mm_, col, row).inv();
+    for (std::size_t k = 0; k < shadows_.size(); ++k) {
+      const cv::Vec3d& lamp = lamps_mm_[k];
+      const cv::Vec2d toward = inverse * cv::Vec2d(lamp[0] - at.x, lamp[1] - at.y);
+      const double norm = std::hypot(toward[0], toward[1]);
+      if (!(norm > 0.0))
+        continue;
+      const double ux = -toward[0] / norm, uy = -toward[1] / norm;
+      for (int step = 1; step <= kMaxSteps; ++step) {
+        const int c = static_cast<int>(std::lround(col + ux * step));
+        const int r = static_cast<int>(std::lround(row + uy * step));
+        if (c < 0 || r < 0 || c >= size.width || r >= size.height)
+          break;
+        const LampShadows& view = shadows_[k];
+        if (view.valid.at<std::uint8_t>(r, c) == 0)
+          break;  // unknown: no evidence either way
+        if (view.shadow.at<std::uint8_t>(r, c) != 0)
+          continue;
+        const cv::Point2d lit = pixel_to_world(px_to_mm_, c, r);
+        // Where the shadow ended is only known to lie before the lit pixel:
+        // a pixel more of run keeps the cap above the truth.
+        const double run = std::hypot(lit.x - at.x, lit.y - at.y) * (step + 1.0) / step;
+        const double to_lamp = std::hypot(lamp[0] - lit.x, lamp[1] - lit.y);
+        if (step > 1)  // past a shadow: on the surface around, comparable to a far end
+          caps.push_back({pixel, r * size.width + c, static_cast<float>(run * lamp[2] / to_lamp)});
+        break;
+      }
+    }
+  }
+
+ private:
+  static constexpr int kMaxSteps = 2000;
+  const std::vector<LampShadows>& shadows_;
+  const std::vector<cv::Vec3d>& lamps_mm_;
+  cv::Matx33d px_to_mm_;
+};
+
+// The bounds of a shadow run are kept to its first pixels: that is where
+// the normals cannot show the wall the bounds stand up, and a run misread
+// (a dark polished face taken for shadow, 25 mm long) would otherwise hold
+// its far end 25 mm below the plane.
+constexpr int kBoundedSteps = 8;
+
+// Whether the lamps' light denies a ridge's height at every candidate edge:
+// some lamp under which the candidate cast a shadow lit the surface past it,
+// which caps the candidate far below the ridge's height (over that surface,
+// as the ridge's height is over its far end). Both figures are shadow
+// lengths read to a pixel or so, hence the factor and the slack; a corner's
+// ridge (its occluder low on a vertical edge) is lower than its caps and
+// never denied.
+bool denied(const RidgeEvidence& ridge, const std::vector<Cap>& caps, double slack_mm) {
+  for (int k = 0; k < ridge.candidates; ++k) {
+    const int pixel = ridge.toward_lamp[static_cast<std::size_t>(k)];
+    float lowest = std::numeric_limits<float>::infinity();
+    for (std::size_t c = ridge.first_cap; c < ridge.end_cap; ++c) {
+      if (caps[c].pixel == pixel)
+        lowest = std::min(lowest, caps[c].limit);
+    }
+    if (!(ridge.drop > kDeniedFactor * lowest + slack_mm))
+      return false;
+  }
+  return true;
+}
+
 // Every ridge pixel's height over its far end, and the bounds of its run.
-void add_ridges(const LampRidges& ridges, Steps& steps, Evidence& evidence) {
+void add_ridges(const LampRidges& ridges, const LitViews& views, Steps& steps, Evidence& evidence) {
   const cv::Size size = ridges.ridge.size();
   const auto index = [&](double col, double row) {
     return clamp_index(row, size.height) * size.width + clamp_index(col, size.width);
@@ -158,7 +298,8 @@ void add_ridges(const LampRidges& ridges, Steps& steps, Evidence& evidence) {
       ridge.first_bound = evidence.bounds.size();
       int last = -1;
       const double run = length + 0.5;  // from the edge to the far end, in pixels
-      for (int step = 0; step < static_cast<int>(length); ++step) {
+      const int bounded = std::min(static_cast<int>(length), kBoundedSteps);
+      for (int step = 0; step < bounded; ++step) {
         const int low = index(col + ux * step, row + uy * step);
         if (low == last || low == ridge.far)
           continue;
@@ -166,6 +307,17 @@ void add_ridges(const LampRidges& ridges, Steps& steps, Evidence& evidence) {
         evidence.bounds.push_back({low, static_cast<float>(height * (step + 0.5) / run)});
       }
       ridge.end_bound = evidence.bounds.size();
+      ridge.first_cap = evidence.caps.size();
+      for (int k = 0; k < ridge.candidates; ++k)
+        views.add_caps(ridge.toward_lamp[static_cast<std::size_t>(k)], size, evidence.caps);
+      ridge.end_cap = evidence.caps.size();
+      if (denied(ridge, evidence.caps, views.slack_mm())) {
+        // A misread: drop the ridge and all it brought.
+        evidence.bounds.resize(ridge.first_bound);
+        evidence.caps.resize(ridge.first_cap);
+        ++evidence.denied;
+        continue;
+      }
       evidence.ridges.push_back(ridge);
     }
   }
@@ -407,19 +559,29 @@ void set_datum(cv::Mat& height, const std::vector<RidgeEvidence>& ridges) {
 }  // namespace
 
 HeightField fit_height_field(const NormalMaps& normals, const std::vector<LampRidges>& ridges,
-                             const cv::Matx33d& px_to_mm, const HeightFieldParams& params) {
+                             const std::vector<LampShadows>& shadows,
+                             const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                             const HeightFieldParams& params) {
   const cv::Size size = normals.normals.size();
   if (normals.normals.type() != CV_32FC3 || size.empty())
     throw std::invalid_argument("fit_height_field needs a non-empty CV_32FC3 normal map");
   Steps steps = pixel_steps(normals, px_to_mm, params.untrusted_step_weight);
+  if (shadows.size() != lamps_mm.size())
+    throw std::invalid_argument("fit_height_field needs one position per lamp's shadows");
+  for (const LampShadows& view : shadows) {
+    if (view.shadow.size() != size || view.valid.size() != size)
+      throw std::invalid_argument("fit_height_field: shadows and normals differ in size");
+  }
+  const LitViews views(shadows, lamps_mm, px_to_mm);
   Evidence evidence;
   for (const LampRidges& lamp : ridges) {
     if (lamp.ridge.size() != size || lamp.end_px.size() != size || lamp.height_mm.size() != size)
       throw std::invalid_argument("fit_height_field: ridges and normals differ in size");
-    add_ridges(lamp, steps, evidence);
+    add_ridges(lamp, views, steps, evidence);
   }
   HeightField out;
   out.anchors = static_cast<int>(evidence.ridges.size());
+  out.denied = evidence.denied;
   out.bounds = static_cast<int>(evidence.bounds.size());
   System system(std::move(steps), params.shadow_weight);
   cv::Mat x = cv::Mat::zeros(size, CV_32FC1);

@@ -211,7 +211,13 @@ void horizons_of_height_field(PipelineResult& result, const PipelineParams& para
     ridges[result.ridges.size() + k] = find_ridges(
         result.extra_shadows[k], result.extra_lamp_positions_mm[k], px_to_mm, params.ridges);
   });
-  result.height = fit_height_field(result.normals, ridges, px_to_mm, params.height_field);
+  std::vector<LampShadows> shadows = result.shadows;
+  shadows.insert(shadows.end(), result.extra_shadows.begin(), result.extra_shadows.end());
+  std::vector<cv::Vec3d> positions = result.lamp_positions_mm;
+  positions.insert(positions.end(), result.extra_lamp_positions_mm.begin(),
+                   result.extra_lamp_positions_mm.end());
+  result.height =
+      fit_height_field(result.normals, ridges, shadows, positions, px_to_mm, params.height_field);
   const std::vector<StandardDirection> points = compass_points(params.horizon.directions);
   std::vector<double> azimuths;
   for (const StandardDirection& point : points)

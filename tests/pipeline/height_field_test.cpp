@@ -88,13 +88,25 @@ LampShadows shadows_of(const cv::Mat& shadow) {
 }
 
 // The eight compass lamps at 45 degrees, their exact shadows, their ridges.
-std::vector<LampRidges> compass_ridges(const cv::Mat& height, const cv::Matx33d& px_to_mm) {
+struct Capture {
+  std::vector<LampShadows> shadows;
+  std::vector<cv::Vec3d> lamps;
   std::vector<LampRidges> ridges;
+};
+
+Capture compass_capture(const cv::Mat& height, const cv::Matx33d& px_to_mm) {
+  Capture capture;
   for (int k = 0; k < 8; ++k) {
-    const cv::Vec3d lamp = lamp_at(45.0 * k, 45.0);
-    ridges.push_back(find_ridges(shadows_of(cast_by(height, lamp, px_to_mm)), lamp, px_to_mm));
+    capture.lamps.push_back(lamp_at(45.0 * k, 45.0));
+    capture.shadows.push_back(shadows_of(cast_by(height, capture.lamps.back(), px_to_mm)));
+    capture.ridges.push_back(find_ridges(capture.shadows.back(), capture.lamps.back(), px_to_mm));
   }
-  return ridges;
+  return capture;
+}
+
+HeightField fit_capture(const NormalMaps& normals, const Capture& capture,
+                        const cv::Matx33d& px_to_mm) {
+  return fit_height_field(normals, capture.ridges, capture.shadows, capture.lamps, px_to_mm);
 }
 
 double median_in(const cv::Mat& values, const cv::Mat& mask) {
@@ -122,8 +134,7 @@ TEST(HeightField, ABoxInvisibleToTheNormalsGetsItsHeightFromTheShadowsWithSharpW
   const cv::Matx33d px_to_mm = testing::test_homography(kSize, kMmPerPx);
   const Box box{cv::Rect(95, 95, 30, 30), 3.0F};
   const cv::Mat truth = heights_of({box});
-  const HeightField fit =
-      fit_height_field(flat_normals(), compass_ridges(truth, px_to_mm), px_to_mm);
+  const HeightField fit = fit_capture(flat_normals(), compass_capture(truth, px_to_mm), px_to_mm);
   ASSERT_EQ(fit.height_mm.size(), kSize);
   EXPECT_GT(fit.anchors, 0);
   // The top within 5 % of 3 mm; the ground within 0.05 mm of 0.
@@ -147,8 +158,7 @@ TEST(HeightField, AShadowFallingOnALowerTopMeasuresFromThatTop) {
   const Box base{cv::Rect(40, 40, 140, 140), 2.0F};
   const Box tower{cv::Rect(100, 100, 20, 20), 5.0F};
   const cv::Mat truth = heights_of({base, tower});
-  const HeightField fit =
-      fit_height_field(flat_normals(), compass_ridges(truth, px_to_mm), px_to_mm);
+  const HeightField fit = fit_capture(flat_normals(), compass_capture(truth, px_to_mm), px_to_mm);
   EXPECT_NEAR(median_in(fit.height_mm, inside(cv::Rect(104, 104, 12, 12))), 5.0, 0.25);
   EXPECT_NEAR(median_in(fit.height_mm, inside(cv::Rect(50, 50, 30, 30))), 2.0, 0.1);
   EXPECT_NEAR(median_in(fit.height_mm, inside(cv::Rect(0, 0, 30, 30))), 0.0, 0.05);
@@ -161,8 +171,7 @@ TEST(HeightField, ShadowsAtLightsNeverCapturedMatchTheTruesWithinIoU90) {
   const cv::Mat truth = heights_of({{cv::Rect(60, 60, 30, 50), 3.0F},
                                     {cv::Rect(130, 120, 40, 25), 2.0F},
                                     {cv::Rect(70, 150, 20, 20), 4.0F}});
-  const HeightField fit =
-      fit_height_field(flat_normals(), compass_ridges(truth, px_to_mm), px_to_mm);
+  const HeightField fit = fit_capture(flat_normals(), compass_capture(truth, px_to_mm), px_to_mm);
   for (const double azimuth : {22.5, 112.5, 202.5, 292.5}) {
     for (const double elevation : {30.0, 50.0}) {
       const cv::Vec3d lamp = lamp_at(azimuth, elevation);
@@ -172,13 +181,37 @@ TEST(HeightField, ShadowsAtLightsNeverCapturedMatchTheTruesWithinIoU90) {
   }
 }
 
+TEST(HeightField, AShadowMisreadOnADarkTopIsDeniedByTheOtherLampsLight) {
+  // A polished top looks dark under the N lamp and is read as shadow from
+  // its northern edge on: a ridge there as tall as the whole top is long
+  // (2 mm over 40 px at 45 degrees would be 4 mm). The other lamps lit the
+  // ground just past the box's own shadows, which caps its edge near 2 mm:
+  // the misread ridge is left out.
+  const cv::Matx33d px_to_mm = testing::test_homography(kSize, kMmPerPx);
+  const Box box{cv::Rect(90, 90, 40, 40), 2.0F};
+  const cv::Mat truth = heights_of({box});
+  Capture capture = compass_capture(truth, px_to_mm);
+  cv::Mat misread = capture.shadows[0].shadow.clone();
+  misread(cv::Rect(90, 91, 40, 39)).setTo(255);  // the top south of its first row
+  capture.shadows[0] = shadows_of(misread);
+  capture.ridges[0] = find_ridges(capture.shadows[0], capture.lamps[0], px_to_mm);
+  const HeightField capped = fit_capture(flat_normals(), capture, px_to_mm);
+  const double top = median_in(capped.height_mm, inside(cv::Rect(95, 95, 30, 30)));
+  EXPECT_GT(capped.denied, 0);
+  EXPECT_NEAR(top, 2.0, 0.1);
+  // Without the other lamps' light the misread ridge lifts the top by a
+  // quarter of its height or more.
+  const HeightField uncapped = fit_height_field(flat_normals(), capture.ridges, {}, {}, px_to_mm);
+  EXPECT_GT(median_in(uncapped.height_mm, inside(cv::Rect(95, 95, 30, 30))), 2.5);
+}
+
 TEST(HeightField, WithoutRidgesItIsTheNormalsIntegrated) {
   // A slope of 0.1 along x from the normals alone: the fit is the plane (up
   // to the constant), so a relief without walls is no worse than integration.
   const cv::Matx33d px_to_mm = testing::test_homography(kSize, kMmPerPx);
   NormalMaps n = flat_normals();
   n.normals.setTo(cv::Scalar(-0.1 / std::sqrt(1.01), 0, 1 / std::sqrt(1.01)));
-  const HeightField fit = fit_height_field(n, {}, px_to_mm);
+  const HeightField fit = fit_height_field(n, {}, {}, {}, px_to_mm);
   EXPECT_EQ(fit.anchors, 0);
   const double per_px = fit.height_mm.at<float>(110, 150) - fit.height_mm.at<float>(110, 50);
   EXPECT_NEAR(per_px / 100.0, 0.1 * kMmPerPx, 0.002 * kMmPerPx);
@@ -190,7 +223,7 @@ TEST(HeightField, RidgesOfAnotherSizeAreRefused) {
   small.ridge = cv::Mat::zeros(10, 10, CV_8UC1);
   small.height_mm = cv::Mat::zeros(10, 10, CV_32FC1);
   small.end_px = cv::Mat::zeros(10, 10, CV_32FC2);
-  EXPECT_THROW(fit_height_field(flat_normals(), {small}, px_to_mm), std::invalid_argument);
+  EXPECT_THROW(fit_height_field(flat_normals(), {small}, {}, {}, px_to_mm), std::invalid_argument);
 }
 
 }  // namespace

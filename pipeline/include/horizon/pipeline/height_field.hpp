@@ -4,14 +4,19 @@
 // normals give its shape, the ridges the size of every step the normals miss
 // (a wall, a rim), and every shadow a bound. One least-squares fit of
 //   - each pixel step's height change to the normals' slope (weight 1 where
-//     the normals are trusted, a little where there are none, so the gaps fill
-//     flat);
+//     both normals are trusted, less as their fit's residual grows past the
+//     image's typical one, a little where there are none so the gaps fill
+//     flat, none across a ridge's edge where a wall may stand);
 //   - each ridge's occluding edge (the lit pixel beside the ridge pixel,
 //     toward the lamp) `height_mm` above its shadow's far end, wherever that
 //     far end lies: on the plane or on a lower object's top;
 //   - each pixel of the shadow's run below the ray over that edge, an
 //     inequality held where the fit breaks it (an active set, re-found each
 //     round), which is what lets a wall stand where the normals smear it.
+// A ridge is left out when a lamp under which its edge cast a shadow lit the
+// surface past that shadow at a distance that caps the edge far below the
+// ridge's height: what keeps a shadow misread on a dark or polished face
+// from raising a tower.
 // Solved by conjugate gradients preconditioned with the Neumann Poisson solve
 // by DCT: memory and time linear in pixels (times log for the transform).
 
@@ -20,6 +25,7 @@
 
 #include "horizon/pipeline/normals.hpp"
 #include "horizon/pipeline/ridges.hpp"
+#include "horizon/pipeline/shadows.hpp"
 
 namespace horizon::pipeline {
 
@@ -34,7 +40,7 @@ struct HeightFieldParams {
   int rounds = 4;
   // Conjugate-gradient steps per solve, at most, and the relative residual
   // that ends a solve.
-  int max_iterations = 200;
+  int max_iterations = 1000;
   double tolerance = 1e-4;
 };
 
@@ -43,14 +49,19 @@ struct HeightField {
   // median height of the shadows' far ends is 0).
   cv::Mat height_mm;
   int anchors = 0;     // ridge heights fitted
+  int denied = 0;      // ridges left out: the lamps' light showed them far too tall
   int bounds = 0;      // shadowed pixels tested against their ray
   int held = 0;        // of those, held below it in the last solve
   int iterations = 0;  // conjugate-gradient steps, all solves
 };
 
-// `ridges[k]` belong to any lamps (their far ends and heights carry what the
-// lamp's position meant). Throws std::invalid_argument on mismatched sizes.
+// `ridges` of any lamps (their far ends and heights carry what the lamp's
+// position meant); `shadows[k]` seen under the lamp at `lamps_mm[k]` (any
+// lamps, the ridges' own among them) deny misread ridges; with none, every
+// ridge counts. Throws std::invalid_argument on mismatched sizes.
 HeightField fit_height_field(const NormalMaps& normals, const std::vector<LampRidges>& ridges,
-                             const cv::Matx33d& px_to_mm, const HeightFieldParams& params = {});
+                             const std::vector<LampShadows>& shadows,
+                             const std::vector<cv::Vec3d>& lamps_mm, const cv::Matx33d& px_to_mm,
+                             const HeightFieldParams& params = {});
 
 }  // namespace horizon::pipeline

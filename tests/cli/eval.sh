@@ -32,12 +32,12 @@ echo "eval a small noise-free session"
 run 0 eval --scene small-objects --noise none --seed 3 --size 400x300 --report "$work/report.json"
 grep -v '^eval' "$work/out" >"$work/table"
 expect_line "scene small-objects, noise none, seed 3, 400x300"
-expect_line "cast-shadow IoU / missed / false        captured        first           baseline        truth"
+expect_line "cast-shadow IoU / missed / false        captured        highest         first           baseline        truth"
 for row in "captured lamps (8, positional)" "novel 20° (8 azimuths)" "novel 30° (8 azimuths)" \
   "novel 60° (8 azimuths)" "novel 45° between (8 azimuths)" "novel lights (all 32)"; do
   expect_line "$row"
 done
-expect_line "shadow length error % (runs)            captured        first           baseline        truth"
+expect_line "shadow length error % (runs)            captured        highest         first           baseline        truth"
 expect_line "normals: median"
 expect_line "px lit by ≥3 lamps"
 expect_line "runtime: geometry"

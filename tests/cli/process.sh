@@ -29,8 +29,8 @@ expect_line "normals"
 run 0 inspect "$work/maps"
 expect_line "sound maps folder"
 
-echo "the maps folder holds the eight horizon maps"
-for direction in N NE E SE S SW W NW; do
+echo "the maps folder holds the 16 horizon maps of the height field"
+for direction in N NNE NE ENE E ESE SE SSE S SSW SW WSW W WNW NW NNW; do
   [ -s "$work/maps/horizon/$direction.png" ] || fail "no horizon/$direction.png"
 done
 grep -q '"azimuth_deg": 135' "$work/maps/maps.json" || fail "maps.json lacks the SE direction"

@@ -98,7 +98,7 @@ TEST_F(SequencerTest, ACaptureMakesTheSameMapsAsTheOfflinePipeline) {
                        pipeline::to_maps(result, synth.session, params, std::string(64, '0')));
   const auto expected_maps = map_images(offline.path());
   const auto daemon_maps = map_images(maps);
-  ASSERT_EQ(expected_maps.size(), 10U);  // 8 horizons, normals, albedo
+  ASSERT_EQ(expected_maps.size(), 18U);  // 16 horizons (the height field), normals, albedo
   for (const auto& [file, bytes] : expected_maps) {
     ASSERT_TRUE(daemon_maps.count(file)) << file;
     EXPECT_TRUE(daemon_maps.at(file) == bytes) << file << " differs from the offline pipeline's";

@@ -49,15 +49,18 @@ TEST(Evaluate, ScoresEveryLightForEveryMapSet) {
   std::cout << format_table(evaluation);
   EXPECT_EQ(evaluation.scene, "small-objects");
   EXPECT_EQ(evaluation.size, cv::Size(400, 300));
-  ASSERT_EQ(evaluation.map_sets.size(), 4U);
+  // The height field (the default method), the ridges method by both rules,
+  // the integrated normals and the truth.
+  ASSERT_EQ(evaluation.map_sets.size(), 5U);
   EXPECT_EQ(evaluation.map_sets[0].id, "captured");
-  EXPECT_EQ(evaluation.map_sets[1].id, "captured-first");  // the default rule is highest_ridge
+  EXPECT_EQ(evaluation.map_sets[1].id, "captured-highest");
+  EXPECT_EQ(evaluation.map_sets[2].id, "captured-first");
   for (const MapSetInfo& set : evaluation.map_sets) {
     EXPECT_TRUE(set.available) << set.id;
   }
   ASSERT_EQ(evaluation.lights.size(), 40U);
   for (const LightResult& light : evaluation.lights) {
-    ASSERT_EQ(light.scores.size(), 4U);
+    ASSERT_EQ(light.scores.size(), 5U);
     EXPECT_GT(light.compared_px, 100000) << light.light.name;  // of 120000
     EXPECT_GT(light.true_cast_px, 100) << light.light.name;
     for (std::size_t s = 0; s < light.scores.size(); ++s) {

@@ -39,8 +39,9 @@ TEST(Runner, ProcessesAStoredSessionEndToEnd) {
   EXPECT_EQ(result.corrected.size(), 8u);
   EXPECT_EQ(result.shadows.size(), 8u);
   EXPECT_EQ(result.ridges.size(), 8u);
-  ASSERT_EQ(result.horizons.size(), 8u);
-  EXPECT_EQ(result.horizons[6].name, "W");
+  ASSERT_EQ(result.horizons.size(), 16u);  // the height field's compass points
+  EXPECT_EQ(result.horizons[12].name, "W");
+  EXPECT_FALSE(result.height.height_mm.empty());
   // The bump casts no shadow in this closed-form rendering (it has none), so
   // nothing on the plane around it may be given a horizon above the lamps'.
   for (const HorizonMap& map : result.horizons) {
@@ -65,8 +66,12 @@ TEST(Runner, MapsCarryTheSessionAndParameters) {
   EXPECT_EQ(maps.pipeline_parameters["normals"]["min_lamps"], 3);
   EXPECT_EQ(maps.pipeline_parameters["horizon"]["rule"], "highest_ridge");
   EXPECT_EQ(maps.pipeline_parameters["ridges"]["aperture_beta_deg"], 25.0);
-  ASSERT_EQ(maps.directions.size(), 8u);
-  EXPECT_EQ(maps.directions[1].name, "NE");
+  EXPECT_EQ(maps.pipeline_parameters["horizon"]["method"], "height_field");
+  // The height field's 16 compass points from N, the standard eight among them.
+  ASSERT_EQ(maps.directions.size(), 16u);
+  EXPECT_EQ(maps.directions[1].name, "NNE");
+  EXPECT_EQ(maps.directions[1].azimuth_deg, 22.5);
+  EXPECT_EQ(maps.directions[2].name, "NE");
 }
 
 void expect_error(const Session& session, const std::string& expected) {
@@ -147,7 +152,12 @@ Session dome_session(cv::Size size, int extra) {
 
 TEST(Runner, ADomesLampsArePickedByPositionAndEveryOneIsUsed) {
   const cv::Size size(120, 90);
-  const PipelineResult result = run_pipeline(dome_session(size, 4));
+  // The ridges method: the closed-form bump casts no shadow (a real 53-degree
+  // flank would), so its maps stay below the lamps where the height field's,
+  // exact for the bump's true relief, rise with its flanks.
+  PipelineParams params;
+  params.horizon.method = HorizonParams::Method::ridges;
+  const PipelineResult result = run_pipeline(dome_session(size, 4), params);
   // The eight nearest the compass, in the order N, NE, ... NW, whatever their names.
   const std::vector<std::string> compass{"L05", "L02", "L08", "L01", "L07", "L03", "L06", "L04"};
   EXPECT_EQ(result.lamp_names, compass);

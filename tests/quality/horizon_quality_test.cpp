@@ -117,9 +117,9 @@ double false_shadow_rate(const tools::SyntheticCapture& capture,
 // The paper's Fig. 16: on grooves the 12 mm raised area's shadow must not be
 // carried over the 6 mm one beside it (x from -2 mm). Over that area's top
 // next to the step, at every light, predicted cast shadow where there is none
-// stays under 5% of the pixels. Without the opposing ridges (and without the
-// agreement with the captured shadows) the walk carries it over: the same
-// measure shows the failure the rule prevents.
+// stays under 5% of the pixels, by either method. Without the opposing ridges
+// (and without the agreement with the captured shadows) the ridges method's
+// walk carries it over: the same measure shows the failure the rule prevents.
 TEST(HorizonMapsOnTheBench, UpperAreaDoesNotShadowTheLowerOne) {
   const tools::SyntheticCapture capture =
       quality::capture("grooves", config::NoiseLevel::Realistic, kQualitySize);
@@ -131,16 +131,23 @@ TEST(HorizonMapsOnTheBench, UpperAreaDoesNotShadowTheLowerOne) {
         lower_top.at<std::uint8_t>(row, col) = 255;
     }
   }
+  // The height field (the default) holds the 6 mm top under the 12 mm one's
+  // ray from its own ridges; the ridges method needs the opposing ridges.
   const double rate = false_shadow_rate(capture, {}, lower_top);
-  pipeline::PipelineParams unstopped;
+  pipeline::PipelineParams ridges;
+  ridges.horizon.method = pipeline::HorizonParams::Method::ridges;
+  const double ridges_rate = false_shadow_rate(capture, ridges, lower_top);
+  pipeline::PipelineParams unstopped = ridges;
   unstopped.horizon.opposing_span = -1;  // no lamp's ridges stop the walk
   unstopped.horizon.agree_with_shadows = false;
   const double unstopped_rate = false_shadow_rate(capture, unstopped, lower_top);
-  std::cout << "grooves, lower area: false shadow " << rate * 100 << " %, without opposing "
-            << "ridges " << unstopped_rate * 100 << " %\n";
+  std::cout << "grooves, lower area: false shadow " << rate * 100 << " % (height field), "
+            << ridges_rate * 100 << " % (ridges), without opposing ridges " << unstopped_rate * 100
+            << " %\n";
   RecordProperty("false_shadow_rate", std::to_string(rate));
   EXPECT_LE(rate, 0.05);
-  EXPECT_GT(unstopped_rate, rate);
+  EXPECT_LE(ridges_rate, 0.05);
+  EXPECT_GT(unstopped_rate, ridges_rate);
 }
 
 // tall-boxes stands on a printed checkerboard: its dark squares (albedo

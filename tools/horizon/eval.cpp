@@ -26,7 +26,7 @@ struct EvalOptions {
   bool no_white = false;
   int dome_lights = 0;
   bool drop_highlights = false;
-  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::ridges;
+  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::height_field;
 };
 
 int run_eval(EvalOptions options) {
@@ -115,9 +115,9 @@ void add_eval_command(CLI::App& app, Action& run) {
       "leave specular highlights out of the normals' fit (docs/pipeline.md, stage 3)");
   command
       ->add_option("--horizon-method", options->horizon_method,
-                   "ridges (the paper's sweeps from the ridges, default) or height_field (exact "
-                   "horizons of a height field fitted to the normals, ridges and shadows; "
-                   "docs/pipeline.md)")
+                   "height_field (default: exact horizons in 16 directions of a height field "
+                   "fitted to the normals, ridges and shadows) or ridges (the paper's sweeps "
+                   "from the ridges, 8 directions); docs/pipeline.md")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, pipeline::HorizonParams::Method>{
               {"ridges", pipeline::HorizonParams::Method::ridges},

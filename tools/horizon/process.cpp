@@ -35,7 +35,7 @@ struct ProcessOptions {
   fs::path out;
   bool force = false;
   bool drop_highlights = false;
-  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::ridges;
+  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::height_field;
   bool debug = false;
 };
 
@@ -152,9 +152,9 @@ void add_process_command(CLI::App& app, Action& run) {
                     "prints; docs/pipeline.md, stage 3)");
   command
       ->add_option("--horizon-method", options->horizon_method,
-                   "ridges (the paper's sweeps from the ridges, default) or height_field (exact "
-                   "horizons of a height field fitted to the normals, ridges and shadows; "
-                   "docs/pipeline.md)")
+                   "height_field (default: exact horizons in 16 directions of a height field "
+                   "fitted to the normals, ridges and shadows) or ridges (the paper's sweeps "
+                   "from the ridges, 8 directions); docs/pipeline.md")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, pipeline::HorizonParams::Method>{
               {"ridges", pipeline::HorizonParams::Method::ridges},

@@ -74,6 +74,34 @@ class Stopwatch {
   std::vector<pipeline::StageTiming>& timings_;
 };
 
+// The pipeline's shadows and ridges with horizon maps by the ridges method
+// and `rule`: set "captured-first" or "captured-highest".
+MapSet ridges_set(const pipeline::PipelineResult& result, const pipeline::Maps& captured,
+                  pipeline::HorizonParams params, pipeline::HorizonParams::Rule rule,
+                  Stopwatch& watch) {
+  params.method = pipeline::HorizonParams::Method::ridges;
+  params.rule = rule;
+  const bool stages_ran = result.shadows.size() == pipeline::kStandardDirections.size() &&
+                          result.ridges.size() == result.shadows.size();
+  std::vector<pipeline::HorizonMap> maps;
+  if (stages_ran) {
+    maps = watch.time(
+        rule == pipeline::HorizonParams::Rule::highest_ridge ? "horizon (highest ridge)"
+                                                             : "horizon (first ridge)",
+        [&] {
+          return pipeline::horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
+                                        result.geometry.px_to_mm, params);
+        });
+  }
+  pipeline::Maps set = with_directions(captured, std::move(maps));
+  const bool ok = has_all_directions(set);
+  return {{std::string("captured-") + rule_name(rule), rule_name(rule),
+           std::string("the pipeline's shadows and ridges, horizon maps by the ") +
+               rule_name(rule) + " ridge rule",
+           ok},
+          std::move(set)};
+}
+
 std::vector<MapSet> map_sets(const SyntheticCapture& capture,
                              const pipeline::PipelineResult& result,
                              const EvaluationOptions& options, Stopwatch& watch) {
@@ -94,32 +122,16 @@ std::vector<MapSet> map_sets(const SyntheticCapture& capture,
         has_all_directions(captured)},
        captured});
 
-  // Beside the height field, the ridges method with the same rule; beside
-  // the ridges method, its other rule.
-  pipeline::HorizonParams other = options.params.horizon;
-  other.method = pipeline::HorizonParams::Method::ridges;
-  if (!height_field)
-    other.rule = other_rule(rule);
-  const bool stages_ran = result.shadows.size() == pipeline::kStandardDirections.size() &&
-                          result.ridges.size() == result.shadows.size();
-  std::vector<pipeline::HorizonMap> other_maps;
-  if (stages_ran) {
-    other_maps = watch.time(
-        other.rule == pipeline::HorizonParams::Rule::highest_ridge ? "horizon (highest ridge)"
-                                                                   : "horizon (first ridge)",
-        [&] {
-          return pipeline::horizon_maps(result.shadows, result.ridges, result.lamp_positions_mm,
-                                        result.geometry.px_to_mm, other);
-        });
-  }
-  pipeline::Maps other_set = with_directions(captured, std::move(other_maps));
-  const bool other_ok = has_all_directions(other_set);
-  const std::string other_id = height_field ? "ridges" : rule_name(other.rule);
-  sets.push_back({{"captured-" + other_id, other_id,
-                   std::string("the pipeline's shadows and ridges, horizon maps by the ") +
-                       rule_name(other.rule) + " ridge rule",
-                   other_ok},
-                  std::move(other_set)});
+  // Beside the height field, the ridges method by both rules (today's and
+  // the paper's); beside the ridges method, its other rule.
+  std::vector<pipeline::HorizonParams::Rule> rules;
+  if (height_field)
+    rules = {pipeline::HorizonParams::Rule::highest_ridge,
+             pipeline::HorizonParams::Rule::first_ridge};
+  else
+    rules = {other_rule(rule)};
+  for (const pipeline::HorizonParams::Rule other_rule_of_set : rules)
+    sets.push_back(ridges_set(result, captured, options.params.horizon, other_rule_of_set, watch));
 
   pipeline::Maps baseline = with_directions(
       captured,

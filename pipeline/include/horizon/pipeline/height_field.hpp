@@ -41,7 +41,7 @@ struct HeightFieldParams {
   // Conjugate-gradient steps per solve, at most, and the relative residual
   // that ends a solve.
   int max_iterations = 1000;
-  double tolerance = 1e-4;
+  double tolerance = 1e-3;
 };
 
 struct HeightField {

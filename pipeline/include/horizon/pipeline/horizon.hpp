@@ -16,7 +16,11 @@ struct HorizonParams {
     ridges,        // the paper's: sweeps from the ridges (`rule` below)
     height_field,  // exact horizons of the fitted height field (height_field.hpp)
   };
-  Method method = Method::ridges;
+  // Measured on every preset (docs/quality.md), the height field predicts
+  // novel lights' shadows better than the ridges by either rule, most
+  // between the eight azimuths; the captured lamps' agreement keeps the
+  // captured shadows as they were.
+  Method method = Method::height_field;
   // Horizon maps of the height field method: 8, 16 or 32 compass points. The
   // ridges method makes the eight standard ones.
   int directions = 16;

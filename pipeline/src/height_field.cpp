@@ -17,8 +17,9 @@
 namespace horizon::pipeline {
 namespace {
 
-// h[high] - h[low] = drop (a ridge over its far end), or >= drop (the ridge's
-// edge over a pixel of its shadow's run): indices into the row-major grid.
+// h[high] - h[low] >= drop: a ridge's edge over its far end, or over a pixel
+// of its shadow's run; while broken, held as (h[high] - h[low] - drop)^2.
+// Indices into the row-major grid.
 struct Pair {
   int high;
   int low;

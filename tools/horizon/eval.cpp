@@ -5,12 +5,13 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <map>
+#include <string>
 
 #include "commands.hpp"
 #include "horizon/pipeline/io/atomic_file.hpp"
 #include "horizon/tools/evaluation.hpp"
 #include "output_path.hpp"
+#include "pipeline_options.hpp"
 #include "progress.hpp"
 #include "sim_options.hpp"
 
@@ -26,7 +27,7 @@ struct EvalOptions {
   bool no_white = false;
   int dome_lights = 0;
   bool drop_highlights = false;
-  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::height_field;
+  std::string horizon_method = "height_field";
 };
 
 int run_eval(EvalOptions options) {
@@ -64,7 +65,7 @@ int run_eval(EvalOptions options) {
   }
   tools::EvaluationOptions evaluation_options;
   evaluation_options.params.normals.drop_highlights = options.drop_highlights;
-  evaluation_options.params.horizon.method = options.horizon_method;
+  evaluation_options.params.horizon.method = horizon_method(options.horizon_method);
   evaluation_options.noise = options.rig.noise;
   ProgressBar bar("eval: " + rig.bench.scene.name);
   tools::Evaluation evaluation = tools::evaluate(
@@ -113,16 +114,7 @@ void add_eval_command(CLI::App& app, Action& run) {
   command->add_flag(
       "--drop-highlights", options->drop_highlights,
       "leave specular highlights out of the normals' fit (docs/pipeline.md, stage 3)");
-  command
-      ->add_option("--horizon-method", options->horizon_method,
-                   "height_field (default: exact horizons in 16 directions of a height field "
-                   "fitted to the normals, ridges and shadows) or ridges (the paper's sweeps "
-                   "from the ridges, 8 directions); docs/pipeline.md")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, pipeline::HorizonParams::Method>{
-              {"ridges", pipeline::HorizonParams::Method::ridges},
-              {"height_field", pipeline::HorizonParams::Method::height_field}},
-          CLI::ignore_case));
+  add_horizon_method_option(*command, options->horizon_method);
   command->add_flag("--no-white", options->no_white,
                     "process the capture without its white references, as an import without "
                     "one (each lamp's field estimated from the targets)");

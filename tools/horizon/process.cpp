@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 #include "commands.hpp"
@@ -23,6 +23,7 @@
 #include "horizon/pipeline/io/sha256.hpp"
 #include "horizon/pipeline/runner.hpp"
 #include "output_path.hpp"
+#include "pipeline_options.hpp"
 #include "progress.hpp"
 
 namespace horizon::cli {
@@ -35,7 +36,7 @@ struct ProcessOptions {
   fs::path out;
   bool force = false;
   bool drop_highlights = false;
-  pipeline::HorizonParams::Method horizon_method = pipeline::HorizonParams::Method::height_field;
+  std::string horizon_method = "height_field";
   bool debug = false;
 };
 
@@ -104,7 +105,7 @@ int run_process(const ProcessOptions& options) {
   }
   pipeline::PipelineParams params;
   params.normals.drop_highlights = options.drop_highlights;
-  params.horizon.method = options.horizon_method;
+  params.horizon.method = horizon_method(options.horizon_method);
   ProgressBar bar("processing " + session.manifest.id);
   pipeline::PipelineResult result;
   try {
@@ -150,16 +151,7 @@ void add_process_command(CLI::App& app, Action& run) {
   command->add_flag("--drop-highlights", options->drop_highlights,
                     "leave specular highlights out of the normals' fit (polished metal, glossy "
                     "prints; docs/pipeline.md, stage 3)");
-  command
-      ->add_option("--horizon-method", options->horizon_method,
-                   "height_field (default: exact horizons in 16 directions of a height field "
-                   "fitted to the normals, ridges and shadows) or ridges (the paper's sweeps "
-                   "from the ridges, 8 directions); docs/pipeline.md")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, pipeline::HorizonParams::Method>{
-              {"ridges", pipeline::HorizonParams::Method::ridges},
-              {"height_field", pipeline::HorizonParams::Method::height_field}},
-          CLI::ignore_case));
+  add_horizon_method_option(*command, options->horizon_method);
   command->add_flag("--debug", options->debug,
                     "also write debug/: per lamp the shadow threshold, masks, cast/attached "
                     "labels and ridges");

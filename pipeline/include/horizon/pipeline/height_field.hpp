@@ -7,9 +7,10 @@
 //     both normals are trusted, less as their fit's residual grows past the
 //     image's typical one, a little where there are none so the gaps fill
 //     flat, none across a ridge's edge where a wall may stand);
-//   - each ridge's occluding edge (the lit pixel beside the ridge pixel,
-//     toward the lamp) `height_mm` above its shadow's far end, wherever that
-//     far end lies: on the plane or on a lower object's top;
+//   - each ridge's occluding edge (the highest of the lit pixels beside the
+//     ridge pixel, toward the lamp) at least `height_mm` above its shadow's
+//     far end, wherever that far end lies: on the plane or on a lower
+//     object's top;
 //   - each pixel of the shadow's run below the ray over that edge, an
 //     inequality held where the fit breaks it (an active set, re-found each
 //     round), which is what lets a wall stand where the normals smear it.
@@ -18,7 +19,8 @@
 // ridge's height: what keeps a shadow misread on a dark or polished face
 // from raising a tower.
 // Solved by conjugate gradients preconditioned with the Neumann Poisson solve
-// by DCT: memory and time linear in pixels (times log for the transform).
+// by DCT, started from the same fit at half size: memory and time linear in
+// pixels (times log for the transform).
 
 #include <opencv2/core.hpp>
 #include <vector>

@@ -54,15 +54,8 @@ int run_eval(EvalOptions options) {
     synth_bar.update("dome lights", 1.0);
     tools::add_dome_lights(capture, options.dome_lights);
   }
-  if (options.no_white) {
-    // As an imported dome capture without a card: the pipeline estimates
-    // each lamp's field from the targets (docs/pipeline.md).
-    pipeline::SessionManifest& manifest = capture.session.manifest;
-    manifest.format = pipeline::kSessionFormatV2;
-    manifest.white_reference = pipeline::WhiteReference::None;
-    manifest.white.clear();
-    capture.session.images.white.clear();
-  }
+  if (options.no_white)
+    tools::drop_white_reference(capture);
   tools::EvaluationOptions evaluation_options;
   evaluation_options.params.normals.drop_highlights = options.drop_highlights;
   evaluation_options.params.horizon.method = horizon_method(options.horizon_method);

@@ -111,6 +111,14 @@ std::string dome_name(size_t index) {
 
 }  // namespace
 
+void drop_white_reference(SyntheticCapture& capture) {
+  pipeline::SessionManifest& manifest = capture.session.manifest;
+  manifest.format = pipeline::kSessionFormatV2;
+  manifest.white_reference = pipeline::WhiteReference::None;
+  manifest.white.clear();
+  capture.session.images.white.clear();
+}
+
 void add_dome_lights(SyntheticCapture& capture, int count) {
   if (count < 1 || count > 24)
     throw std::invalid_argument("add_dome_lights: from 1 to 24 more lights");

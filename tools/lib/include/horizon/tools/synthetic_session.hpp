@@ -46,6 +46,11 @@ SyntheticCapture synthesize(const drivers::SimRig& rig, const config::CameraConf
 // rig's eight. Throws std::invalid_argument for a count outside 1..24.
 void add_dome_lights(SyntheticCapture& capture, int count);
 
+// The capture as an imported dome capture without a card: the white
+// references left out (a horizon-session/2 manifest, `white_reference`
+// none), so the pipeline estimates each lamp's field from the targets.
+void drop_white_reference(SyntheticCapture& capture);
+
 // The session.json contents for a synthetic session of this rig.
 pipeline::SessionManifest synthetic_manifest(const drivers::SimRig& rig,
                                              const config::CameraConfig& camera);

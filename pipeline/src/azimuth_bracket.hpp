@@ -1,15 +1,14 @@
 #pragma once
 
-// The two standard directions around an azimuth, as relighting interpolates
-// the horizon maps between them. The horizon stage corrects its maps through
-// the same interpolation, so both take it from here.
+// The two directions of a set of horizon maps around an azimuth, as
+// relighting interpolates the maps between them. The horizon stage corrects
+// its maps through the same interpolation, so both take it from here.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
 
-#include "horizon/pipeline/io/directions.hpp"
 
 namespace horizon::pipeline::detail {
 
@@ -22,18 +21,10 @@ inline double wrap_azimuth(double azimuth_deg) {
 }
 
 struct AzimuthBracket {
-  int lower;      // index into kStandardDirections (or a DirectionRing's set)
+  int lower;      // index into the DirectionRing's set
   int upper;      // the next one clockwise
   double weight;  // of `upper`: 0 at `lower`, 1 at `upper`
 };
-
-inline AzimuthBracket azimuth_bracket(double azimuth_deg) {
-  const double s = wrap_azimuth(azimuth_deg) / kStandardStepDeg;
-  const double below = std::floor(s);
-  const int n = static_cast<int>(kStandardDirections.size());
-  const int lower = static_cast<int>(below) % n;
-  return {lower, (lower + 1) % n, s - below};
-}
 
 // The directions of a set of horizon maps around the compass, in any order
 // and any number (8, 16, 32, or a reader's own): the two around an azimuth,

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <vector>
 
-
 namespace horizon::pipeline::detail {
 
 inline constexpr double kStandardStepDeg = 45.0;  // between neighbouring standard azimuths

@@ -151,7 +151,6 @@ struct RidgeEvidence {
   int far = 0;     // the shadow's far end
   float drop = 0;  // the ridge's height over it
   std::size_t first_bound = 0, end_bound = 0;
-  std::size_t first_cap = 0, end_cap = 0;
 };
 
 // A pixel of the ridge's shadow run and how far below the edge the ray over
@@ -161,22 +160,10 @@ struct Bound {
   float drop;
 };
 
-// A lamp's light reaching `lit` past a pixel's own shadow: the pixel's
-// column is at most `limit` above `lit` (the ray to `lit` passes over it),
-// and `lit` lies on the surface around the object, not on its top beside it.
-// Caps only deny misread ridges (denied()): held in the fit as bounds, their
-// pixel-rounded runs measured worse on textured ground than without them.
-struct Cap {
-  int pixel;
-  int lit;
-  float limit;
-};
-
 struct Evidence {
   std::vector<RidgeEvidence> ridges;
   std::vector<Bound> bounds;
-  std::vector<Cap> caps;  // of the ridges' occluding candidates, ridge by ridge
-  int denied = 0;         // ridges the lamps' light denied
+  int denied = 0;  // ridges the lamps' light denied
 };
 
 // A ridge taller than this many times its lowest cap (and the slack) is denied.
@@ -184,53 +171,58 @@ constexpr float kDeniedFactor = 1.5f;
 
 // What the lamps saw beyond the ridges: a ridge height read from a shadow
 // that was not one (a dark polished face, a merged shadow) would raise its
-// edge far above what every other lamp's light shows. From each candidate
-// edge pixel, away from each lamp, the first pixel that lamp lit caps the
-// edge's height.
+// edge far above what every other lamp's light shows. From a candidate edge
+// pixel, away from each lamp, the first pixel that lamp lit past the pixel's
+// own shadow caps the edge's height over the surface around the object (the
+// ray to it passes over the edge). Caps only deny misread ridges
+// (denied()): held in the fit as bounds, their pixel-rounded runs measured
+// worse on textured ground than without them.
 class LitViews {
  public:
   LitViews(const std::vector<LampShadows>& shadows, const std::vector<cv::Vec3d>& lamps_mm,
            const cv::Matx33d& px_to_mm)
-      : shadows_(shadows), lamps_mm_(lamps_mm), px_to_mm_(px_to_mm) {}
+      : shadows_(shadows),
+        lamps_mm_(lamps_mm),
+        px_to_mm_(px_to_mm),
+        slack_mm_(2.0 * std::sqrt(std::abs(
+                            cv::determinant(detail::plane_jacobian(px_to_mm, 0.0, 0.0))))) {}
 
   // Two pixels' worth of height at 45 degrees: the shadow lengths behind a
   // ridge and its caps are each read to about a pixel.
-  double slack_mm() const {
-    const cv::Matx22d j = detail::plane_jacobian(px_to_mm_, 0.0, 0.0);
-    return 2.0 * std::sqrt(std::abs(cv::determinant(j)));
-  }
+  double slack_mm() const { return slack_mm_; }
 
-  void add_caps(int pixel, cv::Size size, std::vector<Cap>& caps) const {
+  // The lowest cap of the pixel over every lamp; infinity when none caps it.
+  float lowest_cap(int pixel, cv::Size size) const {
     const int col = pixel % size.width, row = pixel / size.width;
     const cv::Point2d at = pixel_to_world(px_to_mm_, col, row);
-    const cv::Matx22d inverse = detail::plane_jacobian(px_to_mm_, col, row).inv();
+    float lowest = std::numeric_limits<float>::infinity();
     for (std::size_t k = 0; k < shadows_.size(); ++k) {
       const cv::Vec3d& lamp = lamps_mm_[k];
-      const cv::Vec2d toward = inverse * cv::Vec2d(lamp[0] - at.x, lamp[1] - at.y);
-      const double norm = std::hypot(toward[0], toward[1]);
-      if (!(norm > 0.0))
-        continue;
-      const double ux = -toward[0] / norm, uy = -toward[1] / norm;
+      const cv::Point2d toward = detail::toward_lamp_px(px_to_mm_, lamp, col, row);
+      if (toward.x == 0.0 && toward.y == 0.0)
+        continue;  // right under the lamp
+      const LampShadows& view = shadows_[k];
       for (int step = 1; step <= kMaxSteps; ++step) {
-        const int c = static_cast<int>(std::lround(col + ux * step));
-        const int r = static_cast<int>(std::lround(row + uy * step));
+        const int c = static_cast<int>(std::lround(col - toward.x * step));
+        const int r = static_cast<int>(std::lround(row - toward.y * step));
         if (c < 0 || r < 0 || c >= size.width || r >= size.height)
           break;
-        const LampShadows& view = shadows_[k];
         if (view.valid.at<std::uint8_t>(r, c) == 0)
           break;  // unknown: no evidence either way
         if (view.shadow.at<std::uint8_t>(r, c) != 0)
           continue;
-        const cv::Point2d lit = pixel_to_world(px_to_mm_, c, r);
-        // Where the shadow ended is only known to lie before the lit pixel:
-        // a pixel more of run keeps the cap above the truth.
-        const double run = std::hypot(lit.x - at.x, lit.y - at.y) * (step + 1.0) / step;
-        const double to_lamp = std::hypot(lamp[0] - lit.x, lamp[1] - lit.y);
-        if (step > 1)  // past a shadow: on the surface around, comparable to a far end
-          caps.push_back({pixel, r * size.width + c, static_cast<float>(run * lamp[2] / to_lamp)});
+        if (step > 1) {  // past a shadow: on the surface around, comparable to a far end
+          const cv::Point2d lit = pixel_to_world(px_to_mm_, c, r);
+          // Where the shadow ended is only known to lie before the lit
+          // pixel: a pixel more of run keeps the cap above the truth.
+          const double run = std::hypot(lit.x - at.x, lit.y - at.y) * (step + 1.0) / step;
+          const double to_lamp = std::hypot(lamp[0] - lit.x, lamp[1] - lit.y);
+          lowest = std::min(lowest, static_cast<float>(run * lamp[2] / to_lamp));
+        }
         break;
       }
     }
+    return lowest;
   }
 
  private:
@@ -238,6 +230,7 @@ class LitViews {
   const std::vector<LampShadows>& shadows_;
   const std::vector<cv::Vec3d>& lamps_mm_;
   cv::Matx33d px_to_mm_;
+  double slack_mm_;
 };
 
 // The bounds of a shadow run are kept to its first pixels: that is where
@@ -253,15 +246,10 @@ constexpr int kBoundedSteps = 8;
 // lengths read to a pixel or so, hence the factor and the slack; a corner's
 // ridge (its occluder low on a vertical edge) is lower than its caps and
 // never denied.
-bool denied(const RidgeEvidence& ridge, const std::vector<Cap>& caps, double slack_mm) {
+bool denied(const RidgeEvidence& ridge, const LitViews& views, cv::Size size) {
   for (int k = 0; k < ridge.candidates; ++k) {
-    const int pixel = ridge.toward_lamp[static_cast<std::size_t>(k)];
-    float lowest = std::numeric_limits<float>::infinity();
-    for (std::size_t c = ridge.first_cap; c < ridge.end_cap; ++c) {
-      if (caps[c].pixel == pixel)
-        lowest = std::min(lowest, caps[c].limit);
-    }
-    if (!(ridge.drop > kDeniedFactor * lowest + slack_mm))
+    const float lowest = views.lowest_cap(ridge.toward_lamp[static_cast<std::size_t>(k)], size);
+    if (!(ridge.drop > kDeniedFactor * lowest + views.slack_mm()))
       return false;
   }
   return true;
@@ -309,14 +297,9 @@ void add_ridges(const LampRidges& ridges, const LitViews& views, Steps& steps, E
         evidence.bounds.push_back({low, static_cast<float>(height * (step + 0.5) / run)});
       }
       ridge.end_bound = evidence.bounds.size();
-      ridge.first_cap = evidence.caps.size();
-      for (int k = 0; k < ridge.candidates; ++k)
-        views.add_caps(ridge.toward_lamp[static_cast<std::size_t>(k)], size, evidence.caps);
-      ridge.end_cap = evidence.caps.size();
-      if (denied(ridge, evidence.caps, views.slack_mm())) {
+      if (denied(ridge, views, size)) {
         // A misread: drop the ridge and all it brought.
         evidence.bounds.resize(ridge.first_bound);
-        evidence.caps.resize(ridge.first_cap);
         ++evidence.denied;
         continue;
       }

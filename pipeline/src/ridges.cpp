@@ -43,17 +43,6 @@ cv::Point2d rotate(cv::Point2d v, double radians) {
   return {c * v.x - s * v.y, s * v.x + c * v.y};
 }
 
-// Pixel-space unit vector toward the lamp at a pixel: the world direction to
-// the lamp's foot point through the homography's Jacobian there.
-cv::Point2d toward_lamp_px(const cv::Matx33d& px_to_mm, const cv::Vec3d& lamp_mm, int col,
-                           int row) {
-  const cv::Point2d p = pixel_to_world(px_to_mm, col, row);
-  const cv::Vec2d v = detail::plane_jacobian(px_to_mm, col, row).inv() *
-                      cv::Vec2d(lamp_mm[0] - p.x, lamp_mm[1] - p.y);
-  const double n = std::max(std::hypot(v[0], v[1]), 1e-12);
-  return {v[0] / n, v[1] / n};
-}
-
 struct Candidate {
   bool boundary = false;  // a shadow pixel whose neighbour toward the lamp is lit
   bool accepted = false;
@@ -68,7 +57,7 @@ Candidate test_pixel(const StateMap& map, const cv::Matx33d& px_to_mm, const cv:
   Candidate c;
   if (!map.region(col, row))
     return c;
-  const cv::Point2d u = toward_lamp_px(px_to_mm, lamp_mm, col, row);
+  const cv::Point2d u = detail::toward_lamp_px(px_to_mm, lamp_mm, col, row);
   const cv::Point2d p(col, row);
   if (map.at(p.x + u.x, p.y + u.y) != State::lit)
     return c;

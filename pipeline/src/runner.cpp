@@ -185,18 +185,28 @@ void for_each_lamp(size_t lamps, Work&& work) {
   });
 }
 
-// The agreement with every light's shadows, the extras first: where
-// observations conflict (a detection error), the repeated corrections end
-// nearest the last ones, and the eight's are the ones the maps were built on.
+// Every light's shadows and position, a dome's extras first and the eight
+// last: where observations conflict (a detection error), the agreement's
+// repeated corrections end nearest the last ones, and the eight's are the
+// ones the maps were built on.
+struct EveryLight {
+  std::vector<LampShadows> shadows;
+  std::vector<cv::Vec3d> positions_mm;
+};
+
+EveryLight every_light(const PipelineResult& result) {
+  EveryLight all{result.extra_shadows, result.extra_lamp_positions_mm};
+  all.shadows.insert(all.shadows.end(), result.shadows.begin(), result.shadows.end());
+  all.positions_mm.insert(all.positions_mm.end(), result.lamp_positions_mm.begin(),
+                          result.lamp_positions_mm.end());
+  return all;
+}
+
 void agree_with_every_light(PipelineResult& result, const PipelineParams& params,
                             const cv::Mat& world_mm) {
-  std::vector<LampShadows> all = result.extra_shadows;
-  all.insert(all.end(), result.shadows.begin(), result.shadows.end());
-  std::vector<cv::Vec3d> positions = result.extra_lamp_positions_mm;
-  positions.insert(positions.end(), result.lamp_positions_mm.begin(),
-                   result.lamp_positions_mm.end());
-  agree_with_shadows(result.horizons, all, positions, result.geometry.px_to_mm, world_mm,
-                     params.horizon.agreement_margin_deg);
+  const EveryLight all = every_light(result);
+  agree_with_shadows(result.horizons, all.shadows, all.positions_mm, result.geometry.px_to_mm,
+                     world_mm, params.horizon.agreement_margin_deg);
 }
 
 // horizon.method height_field: every light's ridges (a dome's extras too)
@@ -211,13 +221,9 @@ void horizons_of_height_field(PipelineResult& result, const PipelineParams& para
     ridges[result.ridges.size() + k] = find_ridges(
         result.extra_shadows[k], result.extra_lamp_positions_mm[k], px_to_mm, params.ridges);
   });
-  std::vector<LampShadows> shadows = result.shadows;
-  shadows.insert(shadows.end(), result.extra_shadows.begin(), result.extra_shadows.end());
-  std::vector<cv::Vec3d> positions = result.lamp_positions_mm;
-  positions.insert(positions.end(), result.extra_lamp_positions_mm.begin(),
-                   result.extra_lamp_positions_mm.end());
-  result.height =
-      fit_height_field(result.normals, ridges, shadows, positions, px_to_mm, params.height_field);
+  const EveryLight all = every_light(result);  // the fit takes them in any order
+  result.height = fit_height_field(result.normals, ridges, all.shadows, all.positions_mm, px_to_mm,
+                                   params.height_field);
   const std::vector<StandardDirection> points = compass_points(params.horizon.directions);
   std::vector<double> azimuths;
   for (const StandardDirection& point : points)
